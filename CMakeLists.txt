@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.18)
+project(segrefine VERSION 0.1.0 LANGUAGES CXX)
+
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_BINARY_DIR)
+  message(FATAL_ERROR "In-source builds are refused: use cmake -S . -B build")
+endif()
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SEGREFINE_TESTS "Build and register the tests" ON)
+# Blender runs Debian's /usr/bin/python3: the module must be built for that interpreter.
+set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python the module is built for (Blender's)")
+set(SEGREFINE_BLENDER blender CACHE STRING "Blender executable for the Blender test tier")
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CGAL REQUIRED)
+find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
+find_package(pybind11 CONFIG REQUIRED)
+
+# Core library. CGAL is confined to the files in SEGREFINE_CGAL_SOURCES (slow to compile).
+file(GLOB SEGREFINE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/native/src/*.cpp)
+add_library(segrefine_core STATIC ${SEGREFINE_SOURCES})
+target_include_directories(segrefine_core PUBLIC ${PROJECT_SOURCE_DIR}/native/include)
+target_link_libraries(segrefine_core PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL)
+target_compile_options(segrefine_core PRIVATE -Wall -Wextra)
+
+# Python module, staged with the add-on sources as an importable package: build/addon/segrefine.
+file(GLOB SEGREFINE_BINDINGS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/native/python/*.cpp)
+pybind11_add_module(_segrefine ${SEGREFINE_BINDINGS})
+target_link_libraries(_segrefine PRIVATE segrefine_core)
+target_compile_definitions(_segrefine PRIVATE SEGREFINE_VERSION="${PROJECT_VERSION}")
+set(SEGREFINE_ADDON_STAGE ${PROJECT_BINARY_DIR}/addon/segrefine)
+add_custom_target(addon_stage ALL
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${SEGREFINE_ADDON_STAGE}
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/addon ${SEGREFINE_ADDON_STAGE}
+  COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:_segrefine> ${SEGREFINE_ADDON_STAGE}/
+  COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/blender_manifest.toml ${SEGREFINE_ADDON_STAGE}/
+  DEPENDS _segrefine
+  COMMENT "Staging the add-on package in ${SEGREFINE_ADDON_STAGE}")
+
+# Command-line tools.
+file(GLOB SEGREFINE_TOOLS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/native/tools/*.cpp)
+if(SEGREFINE_TOOLS)
+  add_executable(segrefine ${SEGREFINE_TOOLS})
+  target_link_libraries(segrefine PRIVATE segrefine_core)
+  install(TARGETS segrefine RUNTIME DESTINATION bin)
+endif()
+
+if(SEGREFINE_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

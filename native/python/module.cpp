@@ -1,0 +1,15 @@
+// _segrefine: the thin Python face of the native core. One bind_<area>.cpp per area.
+#include <pybind11/pybind11.h>
+
+namespace py = pybind11;
+
+namespace segrefine::python {
+void bind_operators(py::module_& m);
+}
+
+PYBIND11_MODULE(_segrefine, m) {
+  m.doc() = "segrefine native core: mesh segmentation refinement (Kaplansky & Tal 2009)";
+  m.attr("__version__") = SEGREFINE_VERSION;
+  m.attr("python_version") = PY_VERSION;
+  segrefine::python::bind_operators(m);
+}

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Installs every Debian package segrefine needs (idempotent; skips apt when all are present).
+set -euo pipefail
+packages=(
+  blender pybind11-dev libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev
+  python3-numpy python3-scipy python3-pytest python3-matplotlib
+  libgtest-dev libgmock-dev libbenchmark-dev cmake ninja-build g++ xvfb debootstrap
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}"
+  sudo_cmd=()
+  [ "$(id -u)" -ne 0 ] && sudo_cmd=(sudo)
+  "${sudo_cmd[@]}" apt-get update
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y --no-install-recommends "${missing[@]}"
+else
+  echo "setup: all Debian packages present"
+fi

@@ -1,0 +1,22 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Tier 1: GoogleTest, one file per header.
+file(GLOB NATIVE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/native/*.cpp)
+add_executable(segrefine_tests ${NATIVE_TESTS})
+target_link_libraries(segrefine_tests PRIVATE segrefine_core GTest::gtest GTest::gtest_main)
+target_include_directories(segrefine_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/native)
+gtest_discover_tests(segrefine_tests DISCOVERY_TIMEOUT 60)
+
+# Tier 2: pytest under Blender's Python, on the built module (no bpy).
+add_test(NAME python_tests
+  COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+set_tests_properties(python_tests PROPERTIES
+  ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}:${PROJECT_BINARY_DIR}/addon;SEGREFINE_BUILD=${PROJECT_BINARY_DIR}")
+
+# Tier 3: pytest inside blender -b, on the staged add-on.
+add_test(NAME blender_tests
+  COMMAND ${SEGREFINE_BLENDER} -b --factory-startup -noaudio --python-exit-code 1
+          --python ${CMAKE_CURRENT_SOURCE_DIR}/blender/run_pytest.py -- ${CMAKE_CURRENT_SOURCE_DIR}/blender)
+set_tests_properties(blender_tests PROPERTIES
+  ENVIRONMENT "SEGREFINE_ADDON_PATH=${PROJECT_BINARY_DIR}/addon;SEGREFINE_BUILD=${PROJECT_BINARY_DIR}")

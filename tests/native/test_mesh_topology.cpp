@@ -1,0 +1,94 @@
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+
+#include "segrefine/mesh_topology.h"
+#include "test_meshes.h"
+
+using namespace segrefine;
+
+namespace {
+
+std::string error_of(const Vertices& V, const Faces& F) {
+  try {
+    build_topology(V, F);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(MeshTopology, GridCounts) {
+  const auto mesh = test_meshes::grid(4, 3);  // 5 x 4 vertices, 24 faces
+  const auto t = build_topology(mesh.V, mesh.F);
+  EXPECT_EQ(t.num_vertices, 20);
+  EXPECT_EQ(t.num_faces, 24);
+  EXPECT_EQ(t.edges.rows(), 4 * 4 + 5 * 3 + 12);  // horizontal + vertical + diagonals
+  int boundary = 0;
+  for (char b : t.is_boundary_vertex) boundary += b;
+  EXPECT_EQ(boundary, 14);
+}
+
+TEST(MeshTopology, ClosedSphereHasNoBoundary) {
+  const auto mesh = test_meshes::icosphere(2);
+  const auto t = build_topology(mesh.V, mesh.F);
+  EXPECT_EQ(t.num_vertices - t.edges.rows() + t.num_faces, 2);  // Euler characteristic
+  for (char b : t.is_boundary_vertex) EXPECT_FALSE(b);
+  for (Eigen::Index e = 0; e < t.edges.rows(); ++e) EXPECT_GE(t.edge_faces(e, 1), 0);
+}
+
+TEST(MeshTopology, RejectsBadInputWithPreciseMessages) {
+  const auto mesh = test_meshes::grid(2, 2);
+  Vertices V = mesh.V;
+  Faces F = mesh.F;
+  EXPECT_EQ(error_of(Vertices(0, 3), Faces(0, 3)), "mesh has no vertices");
+  EXPECT_EQ(error_of(V, Faces(0, 3)), "mesh has no faces");
+
+  V(4, 1) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(error_of(V, F).find("vertex 4 has a non-finite coordinate"), std::string::npos);
+  V = mesh.V;
+
+  F(3, 2) = 99;
+  EXPECT_NE(error_of(V, F).find("face 3 refers to vertex 99"), std::string::npos);
+  F = mesh.F;
+  F(2, 1) = F(2, 0);
+  EXPECT_NE(error_of(V, F).find("face 2 repeats a vertex"), std::string::npos);
+  F = mesh.F;
+
+  V.row(F(5, 2)) = 0.5 * (V.row(F(5, 0)) + V.row(F(5, 1)));  // collinear corners
+  EXPECT_NE(error_of(V, F).find("zero area"), std::string::npos);
+}
+
+TEST(MeshTopology, RejectsNonManifoldEdgeAndVertex) {
+  // Three triangles on one edge.
+  Vertices V(5, 3);
+  V << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1;
+  Faces F(3, 3);
+  F << 0, 1, 2, 1, 0, 3, 0, 1, 4;
+  EXPECT_NE(error_of(V, F).find("edge (0, 1) is non-manifold"), std::string::npos);
+
+  // Two triangles touching at one vertex (a bow tie).
+  Vertices W(5, 3);
+  W << 0, 0, 0, 1, 0, 0, 1, 1, 0, -1, 0, 0, -1, -1, 0;
+  Faces G(2, 3);
+  G << 0, 1, 2, 0, 3, 4;
+  EXPECT_NE(error_of(W, G).find("vertex 0 is non-manifold"), std::string::npos);
+}
+
+TEST(MeshTopology, RejectsUnusedVertex) {
+  const auto mesh = test_meshes::grid(1, 1);
+  Vertices V(mesh.V.rows() + 1, 3);
+  V << mesh.V, Eigen::RowVector3d(5, 5, 5);
+  EXPECT_NE(error_of(V, mesh.F).find("vertex 4 is not used by any face"), std::string::npos);
+}
+
+TEST(MeshTopology, KRing) {
+  const auto mesh = test_meshes::grid(6, 6);
+  const auto t = build_topology(mesh.V, mesh.F);
+  const int centre = 3 * 7 + 3;
+  EXPECT_EQ(k_ring(t, {centre}, 0).size(), 1u);
+  EXPECT_EQ(k_ring(t, {centre}, 1).size(), 7u);  // valence 6 on this grid
+  EXPECT_EQ(k_ring(t, {centre}, 2).size(), 19u);
+}
