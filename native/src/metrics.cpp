@@ -1,0 +1,231 @@
+#include "segrefine/metrics.h"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace segrefine {
+namespace {
+
+// Labels renumbered 0..count-1 (sorted by value), so the contingency table can be dense.
+struct CompactLabels {
+  std::vector<int> ids;
+  int count = 0;
+};
+
+CompactLabels compact(const IntVector& labels) {
+  std::vector<int> values(labels.data(), labels.data() + labels.size());
+  std::sort(values.begin(), values.end());
+  values.erase(std::unique(values.begin(), values.end()), values.end());
+  CompactLabels out;
+  out.count = static_cast<int>(values.size());
+  out.ids.resize(static_cast<std::size_t>(labels.size()));
+  for (Eigen::Index f = 0; f < labels.size(); ++f)
+    out.ids[f] = static_cast<int>(std::lower_bound(values.begin(), values.end(), labels(f)) - values.begin());
+  return out;
+}
+
+// Vertex graph of the mesh edges in CSR form, with Euclidean edge lengths, plus the cut vertices of each labelling.
+struct EdgeGraph {
+  std::vector<int> offsets, neighbors;
+  std::vector<double> lengths;
+};
+
+struct HalfEdge {
+  int a, b, face;
+  bool operator<(const HalfEdge& o) const { return a != o.a ? a < o.a : (b != o.b ? b < o.b : face < o.face); }
+};
+
+std::vector<HalfEdge> sorted_face_edges(const Faces& F) {
+  std::vector<HalfEdge> half_edges;
+  half_edges.reserve(static_cast<std::size_t>(3 * F.rows()));
+  for (int f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int u = F(f, k), w = F(f, (k + 1) % 3);
+      half_edges.push_back({std::min(u, w), std::max(u, w), f});
+    }
+  std::sort(half_edges.begin(), half_edges.end());
+  return half_edges;
+}
+
+EdgeGraph build_graph(const Vertices& V, const std::vector<HalfEdge>& half_edges) {
+  const int n = static_cast<int>(V.rows());
+  std::vector<std::array<int, 2>> edges;
+  for (std::size_t i = 0; i < half_edges.size(); ++i)
+    if (i == 0 || half_edges[i].a != half_edges[i - 1].a || half_edges[i].b != half_edges[i - 1].b)
+      edges.push_back({half_edges[i].a, half_edges[i].b});
+  EdgeGraph g;
+  g.offsets.assign(n + 1, 0);
+  for (const auto& e : edges) ++g.offsets[e[0] + 1], ++g.offsets[e[1] + 1];
+  for (int v = 0; v < n; ++v) g.offsets[v + 1] += g.offsets[v];
+  g.neighbors.resize(g.offsets[n]);
+  g.lengths.resize(g.offsets[n]);
+  std::vector<int> fill(g.offsets.begin(), g.offsets.end() - 1);
+  for (const auto& e : edges) {
+    const double length = (V.row(e[0]) - V.row(e[1])).norm();
+    g.neighbors[fill[e[0]]] = e[1], g.lengths[fill[e[0]]++] = length;
+    g.neighbors[fill[e[1]]] = e[0], g.lengths[fill[e[1]]++] = length;
+  }
+  return g;
+}
+
+// Vertices of edges whose incident faces do not all share one label.
+std::vector<char> cut_vertices(int n, const std::vector<HalfEdge>& half_edges, const std::vector<int>& label_of) {
+  std::vector<char> cut(n, 0);
+  for (std::size_t begin = 0; begin < half_edges.size();) {
+    std::size_t end = begin + 1;
+    bool differs = false;
+    while (end < half_edges.size() && half_edges[end].a == half_edges[begin].a &&
+           half_edges[end].b == half_edges[begin].b) {
+      differs |= label_of[half_edges[end].face] != label_of[half_edges[begin].face];
+      ++end;
+    }
+    if (differs) cut[half_edges[begin].a] = cut[half_edges[begin].b] = 1;
+    begin = end;
+  }
+  return cut;
+}
+
+// Multi-source Dijkstra along mesh edges: distance of every vertex to the nearest source.
+std::vector<double> distance_to(const EdgeGraph& g, const std::vector<char>& sources) {
+  const int n = static_cast<int>(sources.size());
+  std::vector<double> dist(n, std::numeric_limits<double>::infinity());
+  using Entry = std::pair<double, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
+  for (int v = 0; v < n; ++v)
+    if (sources[v]) dist[v] = 0, queue.push({0.0, v});
+  while (!queue.empty()) {
+    const auto [d, v] = queue.top();
+    queue.pop();
+    if (d > dist[v]) continue;
+    for (int k = g.offsets[v]; k < g.offsets[v + 1]; ++k) {
+      const double candidate = d + g.lengths[k];
+      if (candidate < dist[g.neighbors[k]]) dist[g.neighbors[k]] = candidate, queue.push({candidate, g.neighbors[k]});
+    }
+  }
+  return dist;
+}
+
+void validate(const Vertices& V, const Faces& F, const IntVector& labels_a, const IntVector& labels_b) {
+  if (F.rows() == 0) throw std::invalid_argument("mesh has no faces");
+  if (labels_a.size() != F.rows() || labels_b.size() != F.rows())
+    throw std::invalid_argument("labels have " + std::to_string(labels_a.size()) + " and " +
+                                std::to_string(labels_b.size()) + " entries, the mesh has " +
+                                std::to_string(F.rows()) + " faces");
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (F(f, k) < 0 || F(f, k) >= V.rows())
+        throw std::invalid_argument("face " + std::to_string(f) + " refers to vertex " + std::to_string(F(f, k)) +
+                                    " (the mesh has " + std::to_string(V.rows()) + ")");
+  for (const IntVector* labels : {&labels_a, &labels_b})
+    for (Eigen::Index f = 0; f < labels->size(); ++f)
+      if ((*labels)(f) < -1)
+        throw std::invalid_argument("face " + std::to_string(f) + " has label " + std::to_string((*labels)(f)) +
+                                    " (labels are -1 or non-negative)");
+}
+
+}  // namespace
+
+SegmentationScores evaluate_segmentation(const Vertices& V, const Faces& F, const IntVector& labels_a,
+                                         const IntVector& labels_b) {
+  validate(V, F, labels_a, labels_b);
+  const int m = static_cast<int>(F.rows()), n = static_cast<int>(V.rows());
+  const CompactLabels a = compact(labels_a), b = compact(labels_b);
+
+  std::vector<double> area(m);
+  Vec3 weighted_centroid = Vec3::Zero();
+  double total_area = 0;
+  for (int f = 0; f < m; ++f) {
+    const Vec3 p = V.row(F(f, 0)), q = V.row(F(f, 1)), r = V.row(F(f, 2));
+    area[f] = 0.5 * (q - p).cross(r - p).norm();
+    weighted_centroid += area[f] * (p + q + r) / 3.0;
+    total_area += area[f];
+  }
+  if (!(total_area > 0)) throw std::invalid_argument("mesh has zero total area");
+  weighted_centroid /= total_area;
+
+  // Contingency tables: face counts n_ij and areas I_ij of faces in segment i of A and j of B.
+  const std::size_t cells = std::size_t(a.count) * std::size_t(b.count);
+  std::vector<double> count(cells, 0.0), overlap(cells, 0.0);
+  for (int f = 0; f < m; ++f) {
+    const std::size_t cell = std::size_t(a.ids[f]) * b.count + b.ids[f];
+    count[cell] += 1, overlap[cell] += area[f];
+  }
+  std::vector<double> count_a(a.count, 0.0), area_a(a.count, 0.0), count_b(b.count, 0.0), area_b(b.count, 0.0);
+  std::vector<double> best_a_for_b(b.count, 0.0), best_b_for_a(a.count, 0.0);
+  for (int i = 0; i < a.count; ++i)
+    for (int j = 0; j < b.count; ++j) {
+      const std::size_t cell = std::size_t(i) * b.count + j;
+      count_a[i] += count[cell], area_a[i] += overlap[cell];
+      count_b[j] += count[cell], area_b[j] += overlap[cell];
+      best_a_for_b[j] = std::max(best_a_for_b[j], overlap[cell]);
+      best_b_for_a[i] = std::max(best_b_for_a[i], overlap[cell]);
+    }
+
+  SegmentationScores s{};
+  double matched_b = 0, matched_a = 0;
+  for (double x : best_a_for_b) matched_b += x;
+  for (double x : best_b_for_a) matched_a += x;
+  s.rm = (total_area - matched_b) / total_area;
+  s.rf = (total_area - matched_a) / total_area;
+  s.hd = 0.5 * (s.rm + s.rf);
+
+  // Rand Index from pair counts: D = unordered face pairs together in exactly one of A and B. The benchmark's
+  // program reports 1 - RI = 2 D / (m - 1)^2 (checked to 6 decimals on 2567 human pairs), not the textbook
+  // D / (m (m - 1) / 2): a relative difference of 1/m.
+  auto pairs = [](double k) { return 0.5 * k * (k - 1); };
+  double together_a = 0, together_b = 0, together_both = 0;
+  for (double k : count_a) together_a += pairs(k);
+  for (double k : count_b) together_b += pairs(k);
+  for (double k : count) together_both += pairs(k);
+  const double disagreeing_pairs = together_a + together_b - 2 * together_both;
+  s.ri = m > 1 ? 2 * disagreeing_pairs / (double(m - 1) * double(m - 1)) : 0.0;
+
+  // Consistency errors: a face in cell (i, j) has E(A,B) = |R_A \ R_B| / |R_A| = (|A_i| - |A_i & B_j|) / |A_i|.
+  auto refinement_error = [](double whole, double part) { return whole > 0 ? (whole - part) / whole : 0.0; };
+  double gce_ab_f = 0, gce_ba_f = 0, lce_f = 0, gce_ab_a = 0, gce_ba_a = 0, lce_a = 0;
+  for (int i = 0; i < a.count; ++i)
+    for (int j = 0; j < b.count; ++j) {
+      const std::size_t cell = std::size_t(i) * b.count + j;
+      if (count[cell] == 0) continue;
+      const double ef_ab = refinement_error(count_a[i], count[cell]), ef_ba = refinement_error(count_b[j], count[cell]);
+      const double ea_ab = refinement_error(area_a[i], overlap[cell]), ea_ba = refinement_error(area_b[j], overlap[cell]);
+      gce_ab_f += count[cell] * ef_ab, gce_ba_f += count[cell] * ef_ba, lce_f += count[cell] * std::min(ef_ab, ef_ba);
+      gce_ab_a += count[cell] * ea_ab, gce_ba_a += count[cell] * ea_ba, lce_a += count[cell] * std::min(ea_ab, ea_ba);
+    }
+  s.gce_f = std::min(gce_ab_f, gce_ba_f) / m, s.lce_f = lce_f / m;
+  s.gce_a = std::min(gce_ab_a, gce_ba_a) / m, s.lce_a = lce_a / m;
+
+  // Cut Discrepancy.
+  const std::vector<HalfEdge> half_edges = sorted_face_edges(F);
+  const std::vector<char> cut_a = cut_vertices(n, half_edges, a.ids), cut_b = cut_vertices(n, half_edges, b.ids);
+  const long cut_count_a = std::count(cut_a.begin(), cut_a.end(), 1), cut_count_b = std::count(cut_b.begin(), cut_b.end(), 1);
+  s.cd = std::numeric_limits<double>::quiet_NaN();
+  s.cd_defined = false;
+  if (cut_count_a > 0 && cut_count_b > 0) {
+    const EdgeGraph graph = build_graph(V, half_edges);
+    const std::vector<double> to_b = distance_to(graph, cut_b), to_a = distance_to(graph, cut_a);
+    double sum = 0;
+    for (int v = 0; v < n; ++v) sum += (cut_a[v] ? to_b[v] : 0.0) + (cut_b[v] ? to_a[v] : 0.0);
+    double radius = 0;
+    for (int f = 0; f < m; ++f) {
+      const Vec3 centroid = (V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))).transpose() / 3.0;
+      radius += area[f] * (centroid - weighted_centroid).norm();
+    }
+    radius /= total_area;
+    if (std::isfinite(sum) && radius > 0) {
+      s.cd = sum / double(cut_count_a + cut_count_b) / radius;
+      s.cd_defined = true;
+    }
+  }
+  return s;
+}
+
+}  // namespace segrefine
