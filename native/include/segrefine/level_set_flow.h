@@ -1,0 +1,118 @@
+// The geodesic active contour flow of Eq. 4 on several level sets at once (Algorithm 1, Steps 1-3).
+//
+// Any segmentation: one signed distance phi_a per phase (segment), negative inside, evolved independently in its
+// own narrow band, then projected at every vertex by subtracting the mean of the two smallest values (Zhao, Chan,
+// Merriman, Osher 1996; DESIGN.md note 8). Exactly one phase is negative at every vertex afterwards, so the phases
+// partition the mesh with no gaps or overlaps, whatever the adjacency of the segments (junctions, odd cycles).
+// phi is stored only in the bands: phase a keeps the vertices within band_rings + 2 rings of its boundary.
+#pragma once
+
+#include <vector>
+
+#include "segrefine/fast_marching.h"
+#include "segrefine/operators.h"
+
+namespace segrefine {
+
+enum class Scheme {
+  SemiImplicit,  // (I - dt A(U^n)) U^{n+1} = U^n over the band, BiCGSTAB (DESIGN.md note 6)
+  Explicit,      // U^{n+1} = U^n + dt A(U^n) U^n, the paper's scheme
+};
+
+struct FlowOptions {
+  Scheme scheme = Scheme::SemiImplicit;
+  int band_rings = 7;        // Omega = the k-ring of the curves (Step 2); the paper uses 7
+  int reinit_interval = 20;  // reinitialise to signed distances every k steps (the paper: 20-40)
+  int max_steps = 1000;      // hard cap (DESIGN.md note 11)
+  // Time step; 0 = automatic. Explicit: the paper's rule (1/100 of the squared total curve length) clamped by the
+  // stability bound explicit_stability * h_min^2 of curvature flow. Semi-implicit: semi_implicit_scale * h_mean^2.
+  double time_step = 0;
+  double explicit_stability = 0.1;
+  double semi_implicit_scale = 1.0;
+  // Balloon force nu of Section 7.1, weighted by g: nu > 0 grows every balloon phase (shrinks it for nu < 0).
+  double balloon = 0;
+  double epsilon = 1e-3;  // |grad U| is regularised as sqrt(|grad U|^2 + epsilon^2) (DESIGN.md note 5)
+  // Converged when, over `convergence_periods` consecutive reinitialisation periods, the zero set moved less than
+  // convergence_tolerance mean edge lengths and no vertex changed phase.
+  double convergence_tolerance = 0.02;
+  int convergence_periods = 2;
+};
+
+class LevelSetFlow {
+ public:
+  // ---- construction
+  //   ops            operators of (V, F)
+  //   g              #V indicator in [0, 1] (Definition 3.5)
+  //   vertex_phases  #V initial phase of every vertex, 0 .. num_phases-1
+  //   balloon_phase  num_phases flags: phases the balloon force acts on (empty = all)
+  LevelSetFlow(const Vertices& V, const Faces& F, const DifferentialOperators& ops, const Vector& g,
+               const IntVector& vertex_phases, int num_phases, const FlowOptions& options,
+               std::vector<char> balloon_phase = {});
+
+  // ---- methods
+  // Rebuilds every phase's band around its current boundary and resets phi to signed distances, seeded exactly
+  // from the zero crossings (DESIGN.md note 7), so the curves do not move.
+  void reinitialise();
+  // One time step of every phase, then the projection. Returns the largest |change of phi| at vertices near the
+  // zero sets (a displacement, since |grad phi| ~ 1).
+  double step();
+  // True when a vertex near the outer rings of a band changed phase: reinitialise before the next step.
+  bool band_exhausted() const { return band_exhausted_; }
+
+  const IntVector& vertex_phases() const { return vertex_phases_; }
+  // Level-set value of `phase` at vertex v; far from the phase's boundary, -/+ the band's reach.
+  double phi(int v, int phase) const;
+  int num_phases() const { return num_phases_; }
+  // Vertices in at least one band.
+  int band_size() const { return static_cast<int>(band_vertices_.size()); }
+  double time_step() const { return dt_; }
+  double mean_edge_length() const { return mean_edge_; }
+  // Largest |phi now - phi at the last reinitialisation| near the zero sets.
+  double motion_since_reinitialise() const;
+
+ private:
+  struct Band {
+    int phase = 0;
+    std::vector<int> vertices;  // BFS order from the boundary: depth never decreases
+    std::vector<int> depth;
+    int gradient_rows = 0;  // vertices[0, gradient_rows) are within band_rings: gradient computed there
+    int updated_rows = 0;   // vertices[0, updated_rows) are within band_rings - 2: phi evolves there
+    SparseMatrix G, D;      // the operators restricted to the band, in local indices
+    Vector phi, phi_at_reinitialise;
+  };
+
+  void build_band(Band& band, const std::vector<int>& seeds);
+  void signed_distance(Band& band, const std::vector<int>& crossing_faces, const Vector* previous_phi);
+  void evolve(Band& band);
+  void project();
+  void index_bands();
+  double automatic_time_step() const;
+
+  // ---- members
+  const Vertices& V_;
+  const Faces& F_;
+  const DifferentialOperators& ops_;
+  const Vector& g_;
+  FlowOptions options_;
+  int num_phases_;
+  std::vector<char> balloon_phase_;
+  IntVector vertex_phases_;
+  std::vector<Band> bands_;
+  bool initialised_ = false;
+  bool band_exhausted_ = false;
+  double dt_ = 0, mean_edge_ = 0, small_edge_ = 0, reach_ = 0;
+
+  // Per-vertex (band, local index) entries of the vertices in some band (CSR over band_vertices_).
+  std::vector<int> band_vertices_, entry_offset_, entry_band_, entry_local_;
+  std::vector<int> band_slot_;  // #V: position in band_vertices_, -1 outside every band
+
+  // Scratch of size #V, reset after each use so that per-call work stays proportional to the band.
+  std::vector<int> local_index_;
+  std::vector<char> active_;
+  Vector phi_scratch_, distance_scratch_;
+  std::vector<int> touched_;
+  FastMarchingWorkspace fmm_workspace_;
+  Vector update_;  // per-band new values (reused)
+};
+
+}  // namespace segrefine
