@@ -66,16 +66,8 @@ void bind_io(py::module_& m) {
           s = evaluate_segmentation(v, f, a, b);
         }
         py::dict out;
-        out["CD"] = s.cd;
+        for (const auto& [name, value] : named_scores(s)) out[py::str(name)] = value;
         out["CD_defined"] = s.cd_defined;
-        out["HD"] = s.hd;
-        out["Rm"] = s.rm;
-        out["Rf"] = s.rf;
-        out["RI"] = s.ri;
-        out["GCEf"] = s.gce_f;
-        out["LCEf"] = s.lce_f;
-        out["GCEa"] = s.gce_a;
-        out["LCEa"] = s.lce_a;
         return out;
       },
       py::arg("V"), py::arg("F"), py::arg("labels"), py::arg("truth"),

@@ -228,4 +228,9 @@ SegmentationScores evaluate_segmentation(const Vertices& V, const Faces& F, cons
   return s;
 }
 
+std::vector<std::pair<std::string, double>> named_scores(const SegmentationScores& s) {
+  return {{"CD", s.cd},     {"GCEf", s.gce_f}, {"LCEf", s.lce_f}, {"GCEa", s.gce_a}, {"LCEa", s.lce_a},
+          {"HD", s.hd},     {"Rm", s.rm},      {"Rf", s.rf},      {"RI", s.ri}};
+}
+
 }  // namespace segrefine

@@ -4,6 +4,10 @@
 // original program.
 #pragma once
 
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "segrefine/types.h"
 
 namespace segrefine {
@@ -32,5 +36,8 @@ struct SegmentationScores {
 // or labels below -1.
 SegmentationScores evaluate_segmentation(const Vertices& V, const Faces& F, const IntVector& labels_a,
                                          const IntVector& labels_b);
+
+// The scores under the benchmark's names, in its files' column order: CD, GCEf, LCEf, GCEa, LCEa, HD, Rm, Rf, RI.
+std::vector<std::pair<std::string, double>> named_scores(const SegmentationScores& scores);
 
 }  // namespace segrefine
