@@ -12,9 +12,24 @@ bl_info = {
 }
 
 
+try:
+    import bpy
+except ImportError:  # outside Blender: pipeline.py and native.py stay importable (tests without bpy)
+    bpy = None
+
+if bpy is not None:
+    from . import blender_io, native, operators, pipeline, properties, ui  # noqa: F401
+
+    _modules = (properties, operators, ui)
+else:
+    _modules = ()
+
+
 def register():
-    pass
+    for module in _modules:
+        module.register()
 
 
 def unregister():
-    pass
+    for module in reversed(_modules):
+        module.unregister()

@@ -1,20 +1,38 @@
-import importlib
-import os
+# SPDX-License-Identifier: GPL-3.0-or-later
 import sys
 
 import bpy
 
-sys.path.insert(0, os.environ["SEGREFINE_ADDON_PATH"])
 
-
-def test_register_unregister_twice():
-    module = importlib.import_module("segrefine")
-    for _ in range(2):
-        module.register()
-        module.unregister()
+def test_register_unregister_twice(addon):
+    addon.unregister()  # the session fixture registered it
+    try:
+        for _ in range(2):
+            addon.register()
+            assert hasattr(bpy.types.Scene, "segrefine")
+            assert hasattr(bpy.ops.segrefine, "refine")
+            assert "SEGREFINE_PT_main" in dir(bpy.types)
+            addon.unregister()
+            assert not hasattr(bpy.types.Scene, "segrefine")
+            assert "SEGREFINE_PT_main" not in dir(bpy.types)
+    finally:
+        addon.register()
     assert bpy.app.version >= (3, 4, 0)
 
 
-def test_compiled_module_imports_from_package():
-    native = importlib.import_module("segrefine._segrefine")
+def test_compiled_module_imports_from_package(addon):
+    native = addon.native.get()
     assert native.python_version.startswith("%d.%d" % sys.version_info[:2])
+
+
+def test_wrong_python_message_names_both_versions(addon, tmp_path):
+    (tmp_path / "_segrefine.cpython-39-x86_64-linux-gnu.so").write_bytes(b"")
+    message = addon.native.load_error_message(str(tmp_path))
+    running = "%d.%d" % sys.version_info[:2]
+    assert "built for Python 3.9" in message and "runs Python %s" % running in message
+    assert "missing" in addon.native.load_error_message(str(tmp_path / "nowhere"))
+
+
+def test_operators_in_search_and_poll_messages(scene):
+    assert bpy.ops.segrefine.refine.poll() is False  # empty scene: nothing selected
+    assert bpy.ops.segrefine.auto_segment.get_rna_type().name == "Auto-segment"

@@ -1,0 +1,383 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""Operators: `segrefine.refine` (modal in the UI, synchronous in background mode) and `segrefine.auto_segment`.
+
+Operator -> settings dict -> plain functions (`prepare`, `refine_objects`, `write_all`): the same path serves the
+panel, `bpy.ops.segrefine.refine()` from scripts and cli.py. Outputs are written only after every object's run has
+succeeded, so an error or a cancel leaves the scene exactly as it was.
+"""
+import threading
+import time
+
+import bpy
+import numpy as np
+from bpy.props import BoolProperty, StringProperty
+
+from . import blender_io, native, pipeline, properties
+
+# What the running modal operator shows; read by the panel and the UI test.
+modal_state = {"running": False, "object": "", "fraction": 0.0, "preview_updates": 0, "preview_points": 0,
+               "draws": 0}
+
+
+class Job:
+    """One object's inputs, ready for the core (built in the main thread: bpy is not thread-safe)."""
+
+    def __init__(self, obj, settings):
+        self.object = obj
+        self.name = obj.name
+        self.mesh = blender_io.read_mesh(obj)
+        colours = blender_io.read_colours(obj, self.mesh, settings["colour_source"], settings["colour_attribute"],
+                                          settings["image"])
+        self.vertex_colours = colours.get("vertex_colours") if colours else None
+        self.corner_colours = colours.get("corner_colours") if colours else None
+        self.polygon_labels = blender_io.read_face_labels(
+            obj, settings["segmentation_source"], settings["attribute_name"], settings["vertex_group"],
+            settings["colour_source"], settings["colour_attribute"], settings["image"])
+        self.options = properties.refine_options(settings)
+        self.thickness = settings["curve_thickness"]
+        self.result = None
+
+    def run(self, progress=None):
+        self.result = pipeline.refine_mesh(self.mesh, self.polygon_labels, self.options, self.vertex_colours,
+                                           self.corner_colours, progress)
+        return self.result
+
+
+def target_objects(context, settings, names=""):
+    """The mesh objects to refine: named ones, else every selected mesh (All Selected), else the active object."""
+    if names:
+        objects = []
+        for name in (part.strip() for part in names.split(",")):
+            obj = bpy.data.objects.get(name)
+            if obj is None:
+                raise blender_io.InputError("no object named %r" % name)
+            objects.append(obj)
+    elif settings["all_selected"]:
+        objects = [obj for obj in context.selected_objects if obj.type == 'MESH']
+    else:
+        objects = [context.active_object] if context.active_object is not None else []
+    if not objects:
+        raise blender_io.InputError("no mesh object to refine: select one")
+    for obj in objects:
+        if obj.type != 'MESH':
+            raise blender_io.InputError("%r is a %s, not a mesh" % (obj.name, obj.type.lower()))
+    return objects
+
+
+def prepare(objects, settings):
+    """Jobs for `objects`; raises InputError/ValueError naming the object whose input is wrong."""
+    jobs = []
+    for obj in objects:
+        try:
+            jobs.append(Job(obj, settings))
+        except ValueError as error:
+            raise type(error)("%s: %s" % (obj.name, error)) from error
+    return jobs
+
+
+def printing_progress(name):
+    """A progress callback that prints a line every 10 % (background mode)."""
+    last = [-1]
+
+    def progress(fraction, curves):
+        tenth = int(fraction * 10)
+        if tenth != last[0]:
+            last[0] = tenth
+            print("segrefine: %s %3d%% (%d curves)" % (name, int(fraction * 100), len(curves)), flush=True)
+        return True
+    return progress
+
+
+def refine_objects(jobs, progress_factory=printing_progress):
+    """Run every job synchronously. Raises on the first failure (no outputs written)."""
+    for job in jobs:
+        try:
+            job.run(progress_factory(job.name) if progress_factory else None)
+        except ValueError as error:
+            raise ValueError("%s: %s" % (job.name, error)) from error
+    return jobs
+
+
+def write_all(context, jobs):
+    """Write every job's outputs (switching out of edit mode while writing, as mesh data is only ours there)."""
+    in_edit_mode = context.mode == 'EDIT_MESH'
+    if in_edit_mode:
+        bpy.ops.object.mode_set(mode='OBJECT')
+    try:
+        for job in jobs:
+            blender_io.write_outputs(job.object, job.mesh, job.result, job.thickness)
+    finally:
+        if in_edit_mode:
+            bpy.ops.object.mode_set(mode='EDIT')
+
+
+def run_synchronously(context, objects, settings):
+    """The whole run, for scripts and background mode: returns the jobs (with results and reports)."""
+    jobs = prepare(objects, settings)
+    refine_objects(jobs)
+    write_all(context, jobs)
+    for job in jobs:
+        print(pipeline.report_line(job.name, job.result.report), flush=True)
+    return jobs
+
+
+def _message(error):
+    text = str(error)
+    return text if text.startswith("segrefine") else "segrefine: " + text
+
+
+def _expected_errors():
+    return (ValueError, native.NativeModuleError, RuntimeError)
+
+
+class SEGREFINE_OT_refine(bpy.types.Operator):
+    bl_idname = "segrefine.refine"
+    bl_label = "Refine Segmentation"
+    bl_description = ("Refine the segmentation of the active (or every selected) mesh: boundaries become smooth "
+                      "curves along concave creases, colour edges or constrictions")
+    bl_options = {'REGISTER', 'UNDO'}
+
+    objects: StringProperty(name="Objects", description="Comma-separated object names (default: the selection)",
+                            options={'SKIP_SAVE'})
+    synchronous: BoolProperty(name="Synchronous", description="Run without the modal progress (scripts)",
+                              default=False, options={'SKIP_SAVE'})
+
+    @classmethod
+    def poll(cls, context):
+        if context.mode not in ('OBJECT', 'EDIT_MESH'):
+            cls.poll_message_set("Switch to Object or Edit Mode")
+            return False
+        if modal_state["running"]:
+            cls.poll_message_set("A refinement is already running (Esc cancels it)")
+            return False
+        obj = context.active_object
+        if obj is None or obj.type != 'MESH':
+            if not any(o.type == 'MESH' for o in context.selected_objects):
+                cls.poll_message_set("Select a mesh object")
+                return False
+        return True
+
+    def execute(self, context):
+        settings = properties.settings_dict(context.scene.segrefine)
+        try:
+            objects = target_objects(context, settings, self.objects)
+            jobs = run_synchronously(context, objects, settings)
+        except native.cancelled_exception():
+            self.report({'WARNING'}, "segrefine: cancelled")
+            return {'CANCELLED'}
+        except _expected_errors() as error:
+            self.report({'ERROR'}, _message(error))
+            return {'CANCELLED'}
+        self.report({'INFO'}, "; ".join(pipeline.report_line(job.name, job.result.report) for job in jobs))
+        return {'FINISHED'}
+
+    def invoke(self, context, event):
+        if bpy.app.background or self.synchronous:
+            return self.execute(context)
+        settings = properties.settings_dict(context.scene.segrefine)
+        try:
+            objects = target_objects(context, settings, self.objects)
+            self._jobs = prepare(objects, settings)
+            native.require("refine")
+        except _expected_errors() as error:
+            self.report({'ERROR'}, _message(error))
+            return {'CANCELLED'}
+        self._preview = settings["live_preview"]
+        self._index = 0
+        self._cancel = False
+        self._cancel_time = None
+        self._lock = threading.Lock()
+        self._batch = None
+        self._drawn_updates = -1
+        modal_state.update(running=True, fraction=0.0, preview_updates=0, preview_points=0, draws=0)
+        self._start_job()
+        window_manager = context.window_manager
+        window_manager.progress_begin(0, 100)
+        self._timer = window_manager.event_timer_add(0.1, window=context.window)
+        self._draw_handle = bpy.types.SpaceView3D.draw_handler_add(self._draw_preview, (), 'WINDOW', 'POST_VIEW')
+        window_manager.modal_handler_add(self)
+        return {'RUNNING_MODAL'}
+
+    # The worker thread touches no bpy data: numpy in, numpy out, state behind a lock.
+    def _start_job(self):
+        job = self._jobs[self._index]
+        self._latest = {"fraction": 0.0, "curves": None, "updates": 0, "done": False, "error": None}
+        modal_state["object"] = job.name
+
+        def progress(fraction, curves):
+            with self._lock:
+                self._latest["fraction"] = float(fraction)
+                self._latest["curves"] = curves
+                self._latest["updates"] += 1
+            return not self._cancel
+
+        def work():
+            try:
+                job.run(progress)
+            except BaseException as error:  # reported by the modal handler in the main thread
+                self._latest["error"] = error
+            self._latest["done"] = True
+
+        self._thread = threading.Thread(target=work, name="segrefine-" + job.name, daemon=True)
+        self._thread.start()
+
+    def modal(self, context, event):
+        if event.type == 'ESC' and event.value == 'PRESS':
+            self._cancel = True
+            self._cancel_time = time.monotonic()
+            return {'RUNNING_MODAL'}
+        if event.type != 'TIMER':
+            return {'PASS_THROUGH'}
+        with self._lock:
+            fraction = self._latest["fraction"]
+            updates = self._latest["updates"]
+            curves = self._latest["curves"]
+        overall = (self._index + fraction) / len(self._jobs)
+        modal_state["fraction"] = overall
+        context.window_manager.progress_update(int(100 * overall))
+        if self._preview and updates != self._drawn_updates and curves is not None:
+            self._drawn_updates = updates
+            self._update_preview(self._jobs[self._index].object, curves)
+        self._tag_redraw(context)
+        if self._cancel and not self._latest["done"]:
+            # The core checks the callback every step; give up waiting after 5 s (its result is dropped).
+            if time.monotonic() - self._cancel_time > 5.0:
+                return self._finish(context, {'CANCELLED'}, ('WARNING', "segrefine: cancelled"))
+            return {'RUNNING_MODAL'}
+        if not self._latest["done"]:
+            return {'RUNNING_MODAL'}
+        error = self._latest["error"]
+        if self._cancel or isinstance(error, native.cancelled_exception()):
+            return self._finish(context, {'CANCELLED'}, ('WARNING', "segrefine: cancelled"))
+        if error is not None:
+            return self._finish(context, {'CANCELLED'}, ('ERROR', _message(error)))
+        self._index += 1
+        if self._index < len(self._jobs):
+            self._start_job()
+            return {'RUNNING_MODAL'}
+        try:
+            write_all(context, self._jobs)
+        except _expected_errors() as error:
+            return self._finish(context, {'CANCELLED'}, ('ERROR', _message(error)))
+        line = "; ".join(pipeline.report_line(job.name, job.result.report) for job in self._jobs)
+        return self._finish(context, {'FINISHED'}, ('INFO', line))
+
+    def _finish(self, context, status, message):
+        window_manager = context.window_manager
+        window_manager.event_timer_remove(self._timer)
+        window_manager.progress_end()
+        bpy.types.SpaceView3D.draw_handler_remove(self._draw_handle, 'WINDOW')
+        self._batch = None
+        modal_state["running"] = False
+        self._tag_redraw(context)
+        self.report({message[0]}, message[1])
+        print(message[1], flush=True)
+        return status
+
+    def cancel(self, context):  # Blender ends the operator (window closed, file loaded)
+        self._cancel = True
+        self._finish(context, {'CANCELLED'}, ('WARNING', "segrefine: cancelled"))
+
+    @staticmethod
+    def _tag_redraw(context):
+        screen = context.window.screen if context.window else None
+        for area in (screen.areas if screen else ()):
+            if area.type == 'VIEW_3D':
+                area.tag_redraw()
+
+    def _update_preview(self, obj, curves):
+        """A line batch of the latest curves in world space (no scene data is touched while running)."""
+        import gpu
+        from gpu_extras.batch import batch_for_shader
+        matrix = np.array(obj.matrix_world)
+        segments = []
+        for curve in curves:
+            points = np.asarray(curve["points"] if isinstance(curve, dict) else curve, dtype=np.float64)
+            if len(points) < 2:
+                continue
+            points = points @ matrix[:3, :3].T + matrix[:3, 3]
+            closed = bool(curve.get("closed", False)) if isinstance(curve, dict) else False
+            ends = np.vstack([points[1:], points[:1]]) if closed else points[1:]
+            starts = points[:len(ends)]
+            segments.append(np.stack([starts, ends], axis=1).reshape(-1, 3))
+        coords = np.concatenate(segments).astype(np.float32) if segments else np.zeros((0, 3), np.float32)
+        try:
+            shader = gpu.shader.from_builtin('UNIFORM_COLOR')
+        except ValueError:
+            shader = gpu.shader.from_builtin('3D_UNIFORM_COLOR')
+        self._shader = shader
+        self._batch = batch_for_shader(shader, 'LINES', {"pos": coords.tolist()})
+        modal_state["preview_updates"] += 1
+        modal_state["preview_points"] = len(coords)
+
+    def _draw_preview(self):
+        if self._batch is None:
+            return
+        import gpu
+        gpu.state.line_width_set(3.0)
+        gpu.state.depth_test_set('LESS_EQUAL')
+        self._shader.bind()
+        self._shader.uniform_float("color", (1.0, 0.55, 0.0, 1.0))
+        self._batch.draw(self._shader)
+        gpu.state.depth_test_set('NONE')
+        gpu.state.line_width_set(1.0)
+        modal_state["draws"] += 1
+
+
+class SEGREFINE_OT_auto_segment(bpy.types.Operator):
+    bl_idname = "segrefine.auto_segment"
+    bl_label = "Auto-segment"
+    bl_description = ("Segment the active mesh automatically (CGAL shape diameter function) into the INT face "
+                      "attribute 'segrefine_initial', and use it as the segmentation to refine")
+    bl_options = {'REGISTER', 'UNDO'}
+
+    @classmethod
+    def poll(cls, context):
+        obj = context.active_object
+        if obj is None or obj.type != 'MESH':
+            cls.poll_message_set("Select a mesh object")
+            return False
+        if context.mode != 'OBJECT':
+            cls.poll_message_set("Switch to Object Mode")
+            return False
+        return True
+
+    def execute(self, context):
+        settings = context.scene.segrefine
+        obj = context.active_object
+        try:
+            auto_segment(obj, settings.auto_segments, settings.auto_smoothing)
+        except _expected_errors() as error:
+            self.report({'ERROR'}, _message(error))
+            return {'CANCELLED'}
+        settings.segmentation_source = 'ATTRIBUTE'
+        settings.attribute_name = INITIAL_ATTRIBUTE
+        self.report({'INFO'}, "segrefine: %s segmented into the attribute %r" % (obj.name, INITIAL_ATTRIBUTE))
+        return {'FINISHED'}
+
+
+INITIAL_ATTRIBUTE = "segrefine_initial"
+
+
+def auto_segment(obj, clusters=5, smoothing=0.26):
+    """Write CGAL SDF labels of `obj` into its INT face attribute 'segrefine_initial' (replacing an older one)."""
+    segment_sdf = native.require("segment_sdf")
+    mesh_arrays = blender_io.read_mesh(obj)
+    triangle_labels = np.asarray(segment_sdf(mesh_arrays.V, mesh_arrays.F, clusters=clusters, smoothing=smoothing),
+                                 dtype=np.int32)
+    labels = pipeline.polygon_labels_from_triangles(triangle_labels, mesh_arrays.triangle_polygons,
+                                                    pipeline.triangle_areas(mesh_arrays.V, mesh_arrays.F),
+                                                    mesh_arrays.polygon_count)
+    mesh = obj.data
+    old = mesh.attributes.get(INITIAL_ATTRIBUTE)
+    if old is not None:
+        mesh.attributes.remove(old)
+    attribute = mesh.attributes.new(INITIAL_ATTRIBUTE, 'INT', 'FACE')
+    attribute.data.foreach_set("value", labels)
+    mesh.update()
+    return labels
+
+
+classes = (SEGREFINE_OT_refine, SEGREFINE_OT_auto_segment)
+
+register, unregister = bpy.utils.register_classes_factory(classes)

@@ -1,0 +1,282 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""The add-on's logic without bpy: option validation, label and colour conversions, the refine call and the mapping of
+its results back to the Blender mesh (polygons, vertices, local coordinates).
+
+Everything here works on numpy arrays, so it is tested with plain pytest. blender_io.py moves data between bpy and
+these arrays; operators.py and cli.py call `refine_mesh`.
+"""
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import native
+
+CRITERIA = ("concavity", "colour", "constriction")
+SCHEMES = ("semi_implicit", "explicit")
+
+# name: (type, default, minimum, maximum); the same defaults as the core's and the panel's.
+OPTION_SPECS = {
+    "criterion": (str, "concavity", None, None),
+    "scheme": (str, "semi_implicit", None, None),
+    "band_rings": (int, 7, 1, 100),
+    "reinit_interval": (int, 20, 1, 10000),
+    "max_steps": (int, 1000, 1, 1000000),
+    "gamma": (float, 0.0, 0.0, math.inf),
+    "balloon": (float, 0.0, -math.inf, math.inf),
+    "keep_segments": (bool, False, None, None),
+}
+
+
+def default_options():
+    return {name: spec[1] for name, spec in OPTION_SPECS.items()}
+
+
+def validate_options(options):
+    """A complete, checked copy of `options` (unknown names, wrong types and out-of-range values raise ValueError)."""
+    checked = default_options()
+    for name, value in (options or {}).items():
+        if name not in OPTION_SPECS:
+            raise ValueError("unknown option %r (known: %s)" % (name, ", ".join(OPTION_SPECS)))
+        kind, _, low, high = OPTION_SPECS[name]
+        if kind is bool:
+            if not isinstance(value, (bool, np.bool_)):
+                raise ValueError("option %s must be true or false, not %r" % (name, value))
+            value = bool(value)
+        elif kind is int:
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+                raise ValueError("option %s must be an integer, not %r" % (name, value))
+            value = int(value)
+        elif kind is float:
+            if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+                raise ValueError("option %s must be a number, not %r" % (name, value))
+            value = float(value)
+            if not math.isfinite(value):
+                raise ValueError("option %s must be finite, not %r" % (name, value))
+        else:
+            value = str(value).lower()
+        if low is not None and not (low <= value <= high):
+            raise ValueError("option %s = %r is outside [%s, %s]" % (name, value, low, high))
+        checked[name] = value
+    if checked["criterion"] == "color":
+        checked["criterion"] = "colour"
+    if checked["criterion"] not in CRITERIA:
+        raise ValueError("criterion must be one of %s, not %r" % ("|".join(CRITERIA), checked["criterion"]))
+    if checked["scheme"] not in SCHEMES:
+        raise ValueError("scheme must be one of %s, not %r" % ("|".join(SCHEMES), checked["scheme"]))
+    return checked
+
+
+# Colours -----------------------------------------------------------------------------------------------------------
+
+def srgb_from_linear(linear):
+    """sRGB transfer function (IEC 61966-2-1) of scene-linear values, clipped to 0-1."""
+    linear = np.clip(np.asarray(linear, dtype=np.float64), 0.0, 1.0)
+    return np.where(linear <= 0.0031308, 12.92 * linear, 1.055 * np.power(linear, 1.0 / 2.4) - 0.055)
+
+
+def linear_from_srgb(srgb):
+    srgb = np.clip(np.asarray(srgb, dtype=np.float64), 0.0, 1.0)
+    return np.where(srgb <= 0.04045, srgb / 12.92, np.power((srgb + 0.055) / 1.055, 2.4))
+
+
+def sample_image(pixels, uv):
+    """Bilinear samples of `pixels` (h, w, c; row 0 at the bottom as Blender stores them) at `uv` (k, 2), repeating
+    the image outside 0-1 as Blender's default image texture does. Returns (k, c) float64."""
+    pixels = np.asarray(pixels, dtype=np.float64)
+    height, width = pixels.shape[:2]
+    uv = np.asarray(uv, dtype=np.float64)
+    # Texel centres sit at (i + 0.5) / size.
+    x = uv[:, 0] * width - 0.5
+    y = uv[:, 1] * height - 0.5
+    x0 = np.floor(x)
+    y0 = np.floor(y)
+    fx = (x - x0)[:, None]
+    fy = (y - y0)[:, None]
+    x0 = x0.astype(np.int64)
+    y0 = y0.astype(np.int64)
+    xa, xb = x0 % width, (x0 + 1) % width
+    ya, yb = y0 % height, (y0 + 1) % height
+    return ((1 - fx) * (1 - fy) * pixels[ya, xa] + fx * (1 - fy) * pixels[ya, xb]
+            + (1 - fx) * fy * pixels[yb, xa] + fx * fy * pixels[yb, xb])
+
+
+def labels_from_colours(face_colours, levels=8):
+    """Face labels from face colours (m, 3, sRGB 0-1): faces whose colours fall in the same cell of a `levels`^3 grid
+    share a label. Used when colour regions serve as the initial segmentation."""
+    cells = np.clip(np.floor(np.asarray(face_colours) * levels), 0, levels - 1).astype(np.int64)
+    keys = (cells[:, 0] * levels + cells[:, 1]) * levels + cells[:, 2]
+    _, labels = np.unique(keys, return_inverse=True)
+    return labels.astype(np.int32)
+
+
+# Labels ------------------------------------------------------------------------------------------------------------
+
+def face_labels_from_vertex_weights(weights, polygon_vertices, polygon_starts, threshold=0.5):
+    """1 for polygons all of whose vertices have at least `threshold` weight, else 0 (a vertex group as a region,
+    as Blender selects a face when all its vertices are selected)."""
+    weights = np.asarray(weights, dtype=np.float64)
+    if len(polygon_starts) == 0:
+        return np.zeros(0, dtype=np.int32)
+    lowest = np.minimum.reduceat(weights[polygon_vertices], polygon_starts)
+    return (lowest >= threshold).astype(np.int32)
+
+
+def compact_labels(labels):
+    """(compact, values): labels renumbered 0..k-1 in increasing order of value, -1 (unlabelled) kept, and the
+    original value of each compact label, so that outputs can use the user's own numbers."""
+    labels = np.asarray(labels).astype(np.int64)
+    values = np.unique(labels[labels >= 0])
+    compact = np.full(labels.shape, -1, dtype=np.int32)
+    mask = labels >= 0
+    compact[mask] = np.searchsorted(values, labels[mask]).astype(np.int32)
+    return compact, values
+
+
+def check_segmentation(triangle_labels, options):
+    """ValueError unless the labels give the flow something to refine."""
+    labelled = triangle_labels[triangle_labels >= 0]
+    if labelled.size == 0:
+        raise ValueError("no face is labelled: the chosen segmentation source is empty on this mesh")
+    if np.unique(labelled).size < 2:
+        raise ValueError("the segmentation has a single segment: a boundary needs at least two (for a region, "
+                         "select or assign only part of the mesh)")
+
+
+def polygon_labels_from_triangles(triangle_labels, triangle_polygons, triangle_areas, polygon_count):
+    """Per-polygon labels: for each polygon the label covering most of its area (ties: the smaller label)."""
+    triangle_labels = np.asarray(triangle_labels, dtype=np.int64)
+    result = np.full(polygon_count, -1, dtype=np.int32)
+    if triangle_labels.size == 0:
+        return result
+    offset = triangle_labels.min()
+    span = int(triangle_labels.max() - offset + 1)
+    key = np.asarray(triangle_polygons, dtype=np.int64) * span + (triangle_labels - offset)
+    area = np.bincount(key, weights=np.asarray(triangle_areas, dtype=np.float64) + 1e-300,
+                       minlength=polygon_count * span).reshape(polygon_count, span)
+    present = area.max(axis=1) > 0
+    result[present] = (np.argmax(area[present], axis=1) + offset).astype(np.int32)
+    return result
+
+
+def triangle_areas(V, F):
+    return 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]), axis=1)
+
+
+# The refine call ---------------------------------------------------------------------------------------------------
+
+@dataclass
+class MeshArrays:
+    """A mesh as the core sees it: V (n, 3) float64 in object space, F (m, 3) int32 triangles, and for each triangle
+    its polygon and its three loops (corners) in the Blender mesh."""
+    V: np.ndarray
+    F: np.ndarray
+    triangle_polygons: np.ndarray
+    triangle_loops: np.ndarray
+    polygon_count: int
+
+
+@dataclass
+class RefineResult:
+    """What the outputs are built from: everything in the Blender mesh's terms."""
+    polygon_labels: np.ndarray          # int32 (polygons,), the user's label values
+    vertex_labels: np.ndarray           # int32 (n,), the user's label values, -1 where none
+    curves: list                        # list of dicts as returned by the core (points in object space)
+    report: dict
+    label_values: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+
+
+def _check_result(result, vertex_count, triangle_count):
+    for key in ("face_labels", "vertex_labels", "curves", "report"):
+        if key not in result:
+            raise RuntimeError("segrefine: the core's result lacks %r" % key)
+    face_labels = np.asarray(result["face_labels"], dtype=np.int32)
+    vertex_labels = np.asarray(result["vertex_labels"], dtype=np.int32)
+    if face_labels.shape != (triangle_count,) or vertex_labels.shape != (vertex_count,):
+        raise RuntimeError("segrefine: the core returned labels of shapes %s, %s for a mesh of %d vertices and %d "
+                           "triangles" % (face_labels.shape, vertex_labels.shape, vertex_count, triangle_count))
+    return face_labels, vertex_labels
+
+
+def clean_curves(curves):
+    """Curves as float64 arrays, without repeated closing points or curves of fewer than two points."""
+    cleaned = []
+    for curve in curves:
+        points = np.asarray(curve["points"], dtype=np.float64).reshape(-1, 3)
+        closed = bool(curve.get("closed", False))
+        if closed and len(points) > 2 and np.allclose(points[0], points[-1]):
+            points = points[:-1]
+        if len(points) < 2:
+            continue
+        cleaned.append(dict(curve, points=points, closed=closed))
+    return cleaned
+
+
+def refine_mesh(mesh, polygon_labels, options=None, vertex_colours=None, corner_colours=None, progress=None):
+    """Run the core's refine on `mesh` (MeshArrays) from per-polygon labels (any int values, -1 = unlabelled).
+
+    `vertex_colours` (n, 3) or `corner_colours` (m, 3, 3) are sRGB 0-1; `progress(fraction, curves)` may return False
+    to cancel (the core then raises its Cancelled). Returns a RefineResult in the user's label values.
+    """
+    options = validate_options(options)
+    polygon_labels = np.asarray(polygon_labels)
+    if polygon_labels.shape != (mesh.polygon_count,):
+        raise ValueError("expected one label per polygon (%d), got shape %s" % (mesh.polygon_count,
+                                                                                 polygon_labels.shape))
+    compact, values = compact_labels(polygon_labels)
+    triangle_labels = np.ascontiguousarray(compact[mesh.triangle_polygons], dtype=np.int32)
+    check_segmentation(triangle_labels, options)
+    if options["criterion"] == "colour" and vertex_colours is None and corner_colours is None:
+        raise ValueError("the colour criterion needs colours: choose a colour attribute or an image texture")
+    kwargs = dict(options)
+    if vertex_colours is not None:
+        kwargs["vertex_colours"] = np.ascontiguousarray(vertex_colours, dtype=np.float64)
+    if corner_colours is not None:
+        kwargs["corner_colours"] = np.ascontiguousarray(corner_colours, dtype=np.float64)
+    if progress is not None:
+        kwargs["progress"] = progress
+    refine = native.require("refine")
+    start = time.perf_counter()
+    result = refine(np.ascontiguousarray(mesh.V, dtype=np.float64), np.ascontiguousarray(mesh.F, dtype=np.int32),
+                    triangle_labels, **kwargs)
+    face_labels, vertex_labels = _check_result(result, len(mesh.V), len(mesh.F))
+    polygon_result = polygon_labels_from_triangles(face_labels, mesh.triangle_polygons,
+                                                   triangle_areas(mesh.V, mesh.F), mesh.polygon_count)
+    report = dict(result["report"])
+    report.setdefault("seconds", time.perf_counter() - start)
+    return RefineResult(polygon_labels=user_values(polygon_result, values),
+                        vertex_labels=user_values(vertex_labels, values),
+                        curves=clean_curves(result["curves"]), report=report, label_values=values)
+
+
+def user_values(compact, values):
+    """Compact labels back to the user's values (labels the core invented beyond them get fresh numbers)."""
+    compact = np.asarray(compact, dtype=np.int64)
+    out = np.full(compact.shape, -1, dtype=np.int32)
+    if values.size == 0:
+        return out
+    known = (compact >= 0) & (compact < values.size)
+    out[known] = values[compact[known]]
+    extra = compact >= values.size
+    out[extra] = (values.max() + 1 + compact[extra] - values.size).astype(np.int32)
+    return out
+
+
+def report_line(name, report):
+    """One human line about a finished run."""
+    parts = ["%s: %s steps" % (name, report.get("steps", "?"))]
+    if "converged" in report:
+        parts.append("converged" if report["converged"] else "not converged")
+    if report.get("reason"):
+        parts.append(str(report["reason"]))
+    if "curve_count" in report:
+        parts.append("%s curves" % report["curve_count"])
+    if "curve_length" in report:
+        parts.append("length %.4g" % report["curve_length"])
+    if "seconds" in report:
+        seconds = report["seconds"]
+        if isinstance(seconds, dict):
+            seconds = sum(value for value in seconds.values() if isinstance(value, (int, float)))
+        parts.append("%.2f s" % seconds)
+    return ", ".join(parts)
