@@ -70,8 +70,8 @@ void check_colours(const Colours& colours, Eigen::Index expected_rows, const cha
       }
 }
 
-Vector colour_indicator(const DifferentialOperators& ops, const Colours& vertex_colours, const ColourOptions& options,
-                        double* gamma_used) {
+Vector colour_indicator(const Vertices& V, const DifferentialOperators& ops, const Colours& vertex_colours,
+                        const ColourOptions& options, double* gamma_used) {
   const int n = ops.topology.num_vertices;
   check_colours(vertex_colours, n, "vertex colours");
   if (!(options.gamma >= 0) || !std::isfinite(options.gamma))
@@ -96,11 +96,16 @@ Vector colour_indicator(const DifferentialOperators& ops, const Colours& vertex_
   double gamma = options.gamma;
   if (gamma == 0) {
     // Colour edges are thin: take the median over the vertices that see one (above 1% of the strongest).
+    double mean_edge = 0;
+    const auto& edges = ops.topology.edges;
+    for (Eigen::Index e = 0; e < edges.rows(); ++e) mean_edge += (V.row(edges(e, 0)) - V.row(edges(e, 1))).norm();
+    mean_edge /= static_cast<double>(edges.rows());
     const double floor = 0.01 * magnitude.maxCoeff();
     std::vector<double> values;
     for (int v = 0; v < n; ++v)
       if (magnitude(v) > floor) values.push_back(magnitude(v));
-    if (values.empty() || !(floor > 0)) {
+    // Changes below 1e-3 (hue vector or Lab units) per edge are rounding, not colour edges.
+    if (values.empty() || magnitude.maxCoeff() * mean_edge < 1e-3) {
       gamma = 1;  // a uniformly coloured mesh: g = 1 everywhere
     } else {
       std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());

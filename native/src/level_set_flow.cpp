@@ -2,6 +2,7 @@
 
 #include <Eigen/IterativeLinearSolvers>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -307,6 +308,25 @@ double LevelSetFlow::motion_since_reinitialise() const {
       if (std::min(std::abs(band.phi(i)), std::abs(band.phi_at_reinitialise(i))) < mean_edge_)
         motion = std::max(motion, std::abs(band.phi(i) - band.phi_at_reinitialise(i)));
   return motion;
+}
+
+}  // namespace segrefine
+
+namespace segrefine {
+
+double LevelSetFlow::bare_product_seconds(int repeats) const {
+  double best = INFINITY;
+  double sink = 0;
+  for (int r = 0; r < repeats; ++r) {
+    const auto start = std::chrono::steady_clock::now();
+    for (const auto& band : bands_) {
+      const Vector grad = band.G * band.phi;
+      const Vector div = band.D * grad;
+      sink += div.size() ? div(0) : 0.0;
+    }
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  return sink == INFINITY ? 0 : best;  // sink keeps the products from being optimised away
 }
 
 }  // namespace segrefine

@@ -69,6 +69,9 @@ class LevelSetFlow {
   double mean_edge_length() const { return mean_edge_; }
   // Largest |phi now - phi at the last reinitialisation| near the zero sets.
   double motion_since_reinitialise() const;
+  // Seconds for one bare pass of the band operators (W_grad then W_div, one sparse product each per phase), the
+  // yardstick a step's cost is compared with in the benchmarks; best of `repeats`.
+  double bare_product_seconds(int repeats) const;
 
  private:
   struct Band {
