@@ -170,11 +170,12 @@ SegmentationScores evaluate_segmentation(const Vertices& V, const Faces& F, cons
     }
 
   SegmentationScores s{};
-  double matched_b = 0, matched_a = 0;
-  for (double x : best_a_for_b) matched_b += x;
-  for (double x : best_b_for_a) matched_a += x;
-  s.rm = (total_area - matched_b) / total_area;
-  s.rf = (total_area - matched_a) / total_area;
+  // (A - sum_j max_i I_ij) summed per segment, so that identical segmentations give exactly 0.
+  double unmatched_b = 0, unmatched_a = 0;
+  for (int j = 0; j < b.count; ++j) unmatched_b += area_b[j] - best_a_for_b[j];
+  for (int i = 0; i < a.count; ++i) unmatched_a += area_a[i] - best_b_for_a[i];
+  s.rm = unmatched_b / total_area;
+  s.rf = unmatched_a / total_area;
   s.hd = 0.5 * (s.rm + s.rf);
 
   // Rand Index from pair counts: D = unordered face pairs together in exactly one of A and B. The benchmark's

@@ -84,3 +84,14 @@ def test_cgal_segmentations_agree_with_the_original_program(method):
         cases.append((model, PSB / "seg" / method / f"{model}.seg", truth, row))
     assert len(cases) == 450
     check(cases)
+
+
+@pytest.mark.parametrize("model", ["341", "342"])
+def test_sdf_segmentation_reproduces_the_benchmark_files(model):
+    # The files were made with CGAL 5.5.1 defaults (5 clusters, smoothing 0.26); with that CGAL the labels are
+    # identical. Other CGAL versions may move a few faces, so the test asks for near-identity.
+    V, F = mesh(model)
+    expected = labels(PSB / "seg" / "CGAL_SDF_k5_l0.26" / f"{model}.seg")
+    got = _segrefine.segment_sdf(V, F, clusters=5, smoothing=0.26)
+    scores = _segrefine.evaluate_segmentation(V, F, got, expected)
+    assert scores["HD"] < 0.01 and scores["RI"] < 0.01, scores
