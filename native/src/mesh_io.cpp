@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <stdexcept>
@@ -36,8 +37,10 @@ std::string lowercase_extension(const std::string& path) {
   return ext;
 }
 
-// Opens for reading, or says why not; an empty file is refused here because CGAL's readers accept some of them.
+// Says why a path cannot be read; empty files are refused here because CGAL's readers accept some of them.
 void require_nonempty_file(const std::string& path) {
+  std::error_code ignored;
+  if (std::filesystem::is_directory(path, ignored)) fail(path, "is a directory, not a file");
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) fail(path, "cannot open for reading (" + std::string(std::strerror(errno)) + ")");
   if (in.tellg() <= 0) fail(path, "file is empty");
@@ -96,8 +99,8 @@ void read_mesh(const std::string& path, Vertices& V, Faces& F) {
 }
 
 IntVector read_labels(const std::string& path, Eigen::Index expected_count) {
+  require_nonempty_file(path);
   std::ifstream in(path);
-  if (!in) fail(path, "cannot open for reading (" + std::string(std::strerror(errno)) + ")");
   std::vector<int> labels;
   labels.reserve(static_cast<std::size_t>(std::max<Eigen::Index>(expected_count, 0)));
   std::string raw;
