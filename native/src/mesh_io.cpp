@@ -65,9 +65,12 @@ void read_mesh(const std::string& path, Vertices& V, Faces& F) {
   bool ok = false;
   try {
     // CGAL dispatches on the extension in lower case only.
-    if (ext == "off") ok = CGAL::IO::read_OFF(path, points, polygons);
-    else if (ext == "obj") ok = CGAL::IO::read_OBJ(path, points, polygons);
-    else ok = CGAL::IO::read_PLY(path, points, polygons);
+    if (ext == "off")
+      ok = CGAL::IO::read_OFF(path, points, polygons);
+    else if (ext == "obj")
+      ok = CGAL::IO::read_OBJ(path, points, polygons);
+    else
+      ok = CGAL::IO::read_PLY(path, points, polygons);
   } catch (const std::exception& e) {
     fail(path, std::string("not a readable .") + ext + " file (" + e.what() + ")");
   }

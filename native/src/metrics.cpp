@@ -1,7 +1,6 @@
 #include "segrefine/metrics.h"
 
 #include <Eigen/Geometry>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -117,8 +116,8 @@ void validate(const Vertices& V, const Faces& F, const IntVector& labels_a, cons
   if (F.rows() == 0) throw std::invalid_argument("mesh has no faces");
   if (labels_a.size() != F.rows() || labels_b.size() != F.rows())
     throw std::invalid_argument("labels have " + std::to_string(labels_a.size()) + " and " +
-                                std::to_string(labels_b.size()) + " entries, the mesh has " +
-                                std::to_string(F.rows()) + " faces");
+                                std::to_string(labels_b.size()) + " entries, the mesh has " + std::to_string(F.rows()) +
+                                " faces");
   for (Eigen::Index f = 0; f < F.rows(); ++f)
     for (int k = 0; k < 3; ++k)
       if (F(f, k) < 0 || F(f, k) >= V.rows())
@@ -197,7 +196,8 @@ SegmentationScores evaluate_segmentation(const Vertices& V, const Faces& F, cons
       const std::size_t cell = std::size_t(i) * b.count + j;
       if (count[cell] == 0) continue;
       const double ef_ab = refinement_error(count_a[i], count[cell]), ef_ba = refinement_error(count_b[j], count[cell]);
-      const double ea_ab = refinement_error(area_a[i], overlap[cell]), ea_ba = refinement_error(area_b[j], overlap[cell]);
+      const double ea_ab = refinement_error(area_a[i], overlap[cell]),
+                   ea_ba = refinement_error(area_b[j], overlap[cell]);
       gce_ab_f += count[cell] * ef_ab, gce_ba_f += count[cell] * ef_ba, lce_f += count[cell] * std::min(ef_ab, ef_ba);
       gce_ab_a += count[cell] * ea_ab, gce_ba_a += count[cell] * ea_ba, lce_a += count[cell] * std::min(ea_ab, ea_ba);
     }
@@ -207,7 +207,8 @@ SegmentationScores evaluate_segmentation(const Vertices& V, const Faces& F, cons
   // Cut Discrepancy.
   const std::vector<HalfEdge> half_edges = sorted_face_edges(F);
   const std::vector<char> cut_a = cut_vertices(n, half_edges, a.ids), cut_b = cut_vertices(n, half_edges, b.ids);
-  const long cut_count_a = std::count(cut_a.begin(), cut_a.end(), 1), cut_count_b = std::count(cut_b.begin(), cut_b.end(), 1);
+  const long cut_count_a = std::count(cut_a.begin(), cut_a.end(), 1),
+             cut_count_b = std::count(cut_b.begin(), cut_b.end(), 1);
   s.cd = std::numeric_limits<double>::quiet_NaN();
   s.cd_defined = false;
   if (cut_count_a > 0 && cut_count_b > 0) {
@@ -230,8 +231,8 @@ SegmentationScores evaluate_segmentation(const Vertices& V, const Faces& F, cons
 }
 
 std::vector<std::pair<std::string, double>> named_scores(const SegmentationScores& s) {
-  return {{"CD", s.cd},     {"GCEf", s.gce_f}, {"LCEf", s.lce_f}, {"GCEa", s.gce_a}, {"LCEa", s.lce_a},
-          {"HD", s.hd},     {"Rm", s.rm},      {"Rf", s.rf},      {"RI", s.ri}};
+  return {{"CD", s.cd}, {"GCEf", s.gce_f}, {"LCEf", s.lce_f}, {"GCEa", s.gce_a}, {"LCEa", s.lce_a},
+          {"HD", s.hd}, {"Rm", s.rm},      {"Rf", s.rf},      {"RI", s.ri}};
 }
 
 }  // namespace segrefine

@@ -137,7 +137,8 @@ TEST(Metrics, UnlabelledIsOneMoreSegment) {
   IntVector a_unlabelled = a;
   for (int f = 0; f < a.size(); ++f)
     if (a(f) == 1) a_unlabelled(f) = -1;
-  const SegmentationScores s = evaluate_segmentation(m.V, m.F, a, b), u = evaluate_segmentation(m.V, m.F, a_unlabelled, b);
+  const SegmentationScores s = evaluate_segmentation(m.V, m.F, a, b),
+                           u = evaluate_segmentation(m.V, m.F, a_unlabelled, b);
   EXPECT_NEAR(u.cd, s.cd, kTight);
   expect_region_scores_equal(u, s);
 }
