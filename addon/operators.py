@@ -363,6 +363,11 @@ def auto_segment(obj, clusters=5, smoothing=0.26):
     """Write CGAL SDF labels of `obj` into its INT face attribute 'segrefine_initial' (replacing an older one)."""
     segment_sdf = native.require("segment_sdf")
     mesh_arrays = blender_io.read_mesh(obj)
+    edges = np.sort(mesh_arrays.F[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
+    _, uses = np.unique(edges, axis=0, return_counts=True)
+    if (uses == 1).any():  # the SDF segmentation of the core crashes on open meshes (reported)
+        raise blender_io.InputError("Auto-segment needs a closed mesh; %r has %d boundary edges"
+                                    % (obj.name, int((uses == 1).sum())))
     triangle_labels = np.asarray(segment_sdf(mesh_arrays.V, mesh_arrays.F, clusters=clusters, smoothing=smoothing),
                                  dtype=np.int32)
     labels = pipeline.polygon_labels_from_triangles(triangle_labels, mesh_arrays.triangle_polygons,

@@ -229,14 +229,18 @@ def refine_mesh(mesh, polygon_labels, options=None, vertex_colours=None, corner_
     check_segmentation(triangle_labels, options)
     if options["criterion"] == "colour" and vertex_colours is None and corner_colours is None:
         raise ValueError("the colour criterion needs colours: choose a colour attribute or an image texture")
-    kwargs = dict(options)
-    if vertex_colours is not None:
-        kwargs["vertex_colours"] = np.ascontiguousarray(vertex_colours, dtype=np.float64)
-    if corner_colours is not None:
-        kwargs["corner_colours"] = np.ascontiguousarray(corner_colours, dtype=np.float64)
+    refine = native.require("refine")
+    # Options at their defaults are left out, so that a core without an optional feature still runs the rest.
+    kwargs = {name: value for name, value in options.items() if value != OPTION_SPECS[name][1]}
+    if options["criterion"] == "colour":
+        if not accepts(refine, "vertex_colours"):
+            raise ValueError("this build of the core has no colour criterion yet (refine() takes no colours)")
+        if vertex_colours is not None:
+            kwargs["vertex_colours"] = np.ascontiguousarray(vertex_colours, dtype=np.float64)
+        if corner_colours is not None:
+            kwargs["corner_colours"] = np.ascontiguousarray(corner_colours, dtype=np.float64)
     if progress is not None:
         kwargs["progress"] = progress
-    refine = native.require("refine")
     start = time.perf_counter()
     result = refine(np.ascontiguousarray(mesh.V, dtype=np.float64), np.ascontiguousarray(mesh.F, dtype=np.int32),
                     triangle_labels, **kwargs)
@@ -248,6 +252,14 @@ def refine_mesh(mesh, polygon_labels, options=None, vertex_colours=None, corner_
     return RefineResult(polygon_labels=user_values(polygon_result, values),
                         vertex_labels=user_values(vertex_labels, values),
                         curves=clean_curves(result["curves"]), report=report, label_values=values)
+
+
+def accepts(function, name):
+    """Whether `function` (Python, or pybind11 with its signature in the docstring) takes the keyword `name`."""
+    defaults = getattr(function, "__kwdefaults__", None)
+    if defaults is not None:
+        return name in defaults
+    return (name + ":") in (function.__doc__ or "") or (name + "=") in (function.__doc__ or "")
 
 
 def user_values(compact, values):
@@ -277,6 +289,6 @@ def report_line(name, report):
     if "seconds" in report:
         seconds = report["seconds"]
         if isinstance(seconds, dict):
-            seconds = sum(value for value in seconds.values() if isinstance(value, (int, float)))
+            seconds = seconds.get("total", sum(seconds.get(phase, 0.0) for phase in ("precompute", "flow", "output")))
         parts.append("%.2f s" % seconds)
     return ", ".join(parts)

@@ -16,6 +16,8 @@ class SEGREFINE_PT_main(SegrefinePanelMixin, bpy.types.Panel):
 
     def draw(self, context):
         layout = self.layout
+        layout.use_property_split = True
+        layout.use_property_decorate = False
         settings = context.scene.segrefine
         obj = context.active_object
         mesh = obj.data if obj is not None and obj.type == 'MESH' else None
@@ -50,6 +52,7 @@ class SEGREFINE_PT_main(SegrefinePanelMixin, bpy.types.Panel):
 
         layout.prop(settings, "all_selected")
         row = layout.row()
+        row.use_property_split = False
         row.scale_y = 1.4
         if operators.modal_state["running"]:
             row.label(text="Refining %s: %d%%  (Esc cancels)" % (operators.modal_state["object"],

@@ -20,3 +20,15 @@ add_test(NAME blender_tests
           --python ${CMAKE_CURRENT_SOURCE_DIR}/blender/run_pytest.py -- ${CMAKE_CURRENT_SOURCE_DIR}/blender)
 set_tests_properties(blender_tests PROPERTIES
   ENVIRONMENT "SEGREFINE_ADDON_PATH=${PROJECT_BINARY_DIR}/addon;SEGREFINE_BUILD=${PROJECT_BINARY_DIR}")
+
+# Tier 3b: the modal run in Blender's real interface under Xvfb (progress, live preview, Esc, undo) and a screenshot
+# of the sidebar panel (copy it to docs/img/panel.png to update the README's picture).
+find_program(SEGREFINE_XVFB_RUN xvfb-run)
+if(SEGREFINE_XVFB_RUN)
+  add_test(NAME blender_ui_tests
+    COMMAND ${SEGREFINE_XVFB_RUN} -a -s "-screen 0 1280x800x24"
+            ${SEGREFINE_BLENDER} --factory-startup -noaudio --enable-event-simulate
+            --python ${CMAKE_CURRENT_SOURCE_DIR}/blender/ui_modal.py -- --screenshot ${PROJECT_BINARY_DIR}/panel.png)
+  set_tests_properties(blender_ui_tests PROPERTIES TIMEOUT 600
+    ENVIRONMENT "SEGREFINE_ADDON_PATH=${PROJECT_BINARY_DIR}/addon")
+endif()

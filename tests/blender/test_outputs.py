@@ -4,7 +4,7 @@ tested independently of the flow. test_refine_native.py repeats the essentials w
 import bpy
 import numpy as np
 import pytest
-from helpers import grid_object, polygon_centres, set_face_int_attribute, snapshot
+from helpers import grid_object, polygon_centres, set_face_int_attribute, snapshot, sphere_object
 from mathutils import Euler, Matrix, Vector
 
 THREE_PARTS = ("ATTRIBUTE", "parts")
@@ -195,7 +195,10 @@ def test_colour_criterion_passes_srgb_colours(addon, fake, grid):
 
 
 def test_auto_segment_writes_initial_attribute(addon, fake, grid):
+    with pytest.raises(RuntimeError, match="closed mesh"):
+        bpy.ops.segrefine.auto_segment()
+    sphere = sphere_object()
     assert bpy.ops.segrefine.auto_segment() == {'FINISHED'}
-    assert "segrefine_initial" in grid.data.attributes
+    assert "segrefine_initial" in sphere.data.attributes
     assert bpy.context.scene.segrefine.attribute_name == "segrefine_initial"
     assert bpy.ops.segrefine.refine() == {'FINISHED'}

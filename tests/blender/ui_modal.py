@@ -1,0 +1,224 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""The modal run in Blender's real interface (under Xvfb):
+
+    xvfb-run -a -s "-screen 0 1280x800x24" blender --factory-startup -noaudio --enable-event-simulate \
+        --python tests/blender/ui_modal.py -- [--screenshot docs/img/panel.png]
+
+Checks: progress advances, the live preview updates while the flow runs, Esc cancels and leaves the scene exactly as
+before, a finished run can be undone with ed.undo. Saves a screenshot of the sidebar panel. Exits 0 on success, 1 on
+a failed check (printing which). SEGREFINE_UI_FAKE=1 uses the stand-in core (fake_native.py) instead of the compiled
+one. Env SEGREFINE_ADDON_PATH: the staged add-on (build/addon).
+"""
+import os
+import sys
+import time
+import traceback
+
+import bmesh
+import bpy
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.environ.get("SEGREFINE_ADDON_PATH", os.path.join(HERE, "..", "..", "build", "addon")))
+sys.path.insert(0, HERE)
+import segrefine  # noqa: E402
+from helpers import snapshot  # noqa: E402
+
+arguments = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+screenshot_path = arguments[arguments.index("--screenshot") + 1] if "--screenshot" in arguments else None
+TIMEOUT = 120.0
+
+
+def log(message):
+    print("ui_modal: " + message, flush=True)
+
+
+def fail(message):
+    log("FAILED: " + message)
+    os._exit(1)
+
+
+def view3d():
+    window = bpy.context.window_manager.windows[0]
+    for area in window.screen.areas:
+        if area.type == 'VIEW_3D':
+            region = next(region for region in area.regions if region.type == 'WINDOW')
+            return window, area, region
+    fail("no 3D viewport")
+
+
+def make_object(name, subdivisions):
+    mesh = bpy.data.meshes.new(name)
+    bm = bmesh.new()
+    bmesh.ops.create_icosphere(bm, subdivisions=subdivisions, radius=1.0)
+    bm.to_mesh(mesh)
+    bm.free()
+    obj = bpy.data.objects.new(name, mesh)
+    bpy.context.scene.collection.objects.link(obj)
+    centres = np.empty(len(mesh.polygons) * 3, np.float32)
+    mesh.polygons.foreach_get("center", centres)
+    centres = centres.reshape(-1, 3)
+    # Two segments split along a wavy line: something for the flow to straighten.
+    labels = (centres[:, 2] > 0.3 * np.sin(5 * np.arctan2(centres[:, 1], centres[:, 0]))).astype(np.int32)
+    attribute = mesh.attributes.new("parts", 'INT', 'FACE')
+    attribute.data.foreach_set("value", labels)
+    return obj
+
+
+def make_active(obj):
+    for other in bpy.data.objects:
+        other.select_set(False)
+    obj.select_set(True)
+    bpy.context.view_layer.objects.active = obj
+
+
+def steps():
+    """The test as a generator: each yield waits that many seconds (run from a timer)."""
+    operators = segrefine.operators
+    window, area, region = view3d()
+    for obj in list(bpy.data.objects):
+        bpy.data.objects.remove(obj)
+    settings = bpy.context.scene.segrefine
+    settings.segmentation_source, settings.attribute_name = 'ATTRIBUTE', "parts"
+    big = make_object("Big", 6)
+    small = make_object("Small", 3)
+    small.location.x = 3.0
+    make_active(big)
+    settings.max_steps = 100000  # long enough to watch and cancel
+    area.spaces.active.show_region_ui = True
+    window.event_simulate(type='ESC', value='PRESS')  # closes the splash screen
+    window.event_simulate(type='ESC', value='RELEASE')
+    yield 0.5
+    with bpy.context.temp_override(window=window, area=area, region=region):
+        bpy.ops.ed.undo_push(message="segrefine test set-up")
+    before = snapshot()
+
+    # 1. A long run: progress advances, the preview updates, Esc cancels, nothing changed.
+    with bpy.context.temp_override(window=window, area=area, region=region):
+        status = bpy.ops.segrefine.refine('INVOKE_DEFAULT')
+    if status != {'RUNNING_MODAL'}:
+        fail("the operator did not start modally: %s" % status)
+    fractions, updates = [], []
+    start = time.monotonic()
+    while time.monotonic() - start < TIMEOUT:
+        yield 0.2
+        fractions.append(operators.modal_state["fraction"])
+        updates.append(operators.modal_state["preview_updates"])
+        if not operators.modal_state["running"]:
+            fail("the run ended before Esc (make it longer)")
+        if len(set(fractions)) >= 3 and updates[-1] >= 2 and operators.modal_state["draws"] >= 1:
+            break
+    else:
+        fail("progress %s / preview updates %s did not advance in %d s" % (fractions[-5:], updates[-5:], TIMEOUT))
+    log("progress advanced %s, preview updated %d times, drawn %d times, %d points"
+        % ([round(f, 3) for f in sorted(set(fractions))[:5]], updates[-1], operators.modal_state["draws"],
+           operators.modal_state["preview_points"]))
+    window.event_simulate(type='ESC', value='PRESS')
+    window.event_simulate(type='ESC', value='RELEASE')
+    start = time.monotonic()
+    while operators.modal_state["running"] and time.monotonic() - start < 10:
+        yield 0.1
+    if operators.modal_state["running"]:
+        fail("Esc did not cancel the run")
+    if snapshot() != before:
+        fail("the cancelled run changed the scene")
+    log("Esc cancelled after %.2f s; the scene is unchanged" % (time.monotonic() - start))
+
+    # 2. A short run finishes, creates outputs, and ed.undo removes them.
+    settings.max_steps = 200
+    make_active(small)
+    with bpy.context.temp_override(window=window, area=area, region=region):
+        bpy.ops.ed.undo_push(message="segrefine select small")
+    before = snapshot()
+    with bpy.context.temp_override(window=window, area=area, region=region):
+        bpy.ops.segrefine.refine('INVOKE_DEFAULT')
+    start = time.monotonic()
+    while operators.modal_state["running"] and time.monotonic() - start < TIMEOUT:
+        yield 0.2
+    if "Small_segrefine" not in bpy.data.objects:
+        fail("the finished run made no curve object")
+    if not any(group.name.startswith("segrefine_") for group in bpy.data.objects["Small"].vertex_groups):
+        fail("the finished run made no vertex groups")
+    log("finished run in %.2f s: %d splines" % (time.monotonic() - start,
+                                               len(bpy.data.objects["Small_segrefine"].data.splines)))
+    yield 0.3
+    with bpy.context.temp_override(window=window, area=area, region=region):
+        bpy.ops.ed.undo()
+    yield 0.3
+    if snapshot() != before:
+        fail("ed.undo did not restore the scene before the run")
+    log("ed.undo restored the scene")
+
+    # 3. The panel, for the README.
+    if screenshot_path:
+        yield from panel_screenshot(window, area)
+    log("OK")
+    os._exit(0)
+
+
+def panel_screenshot(window, area):
+    sidebar = next(region for region in area.regions if region.type == 'UI')
+    try:
+        sidebar.active_panel_category = "segrefine"  # Blender 4.1+
+    except (AttributeError, TypeError, ValueError):
+        # Older: click the tab. Tabs stack from the top of the sidebar's right edge: Item, Tool, View, segrefine
+        # (factory settings, UI scale 1: the fourth tab's middle is about 172 px below the top).
+        x, y = sidebar.x + sidebar.width - 10, sidebar.y + sidebar.height - 172
+        window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x, y=y)
+        yield 0.3
+        window.event_simulate(type='LEFTMOUSE', value='PRESS', x=x, y=y)
+        window.event_simulate(type='LEFTMOUSE', value='RELEASE', x=x, y=y)
+        window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x - 100, y=y)
+    for region in area.regions:
+        region.tag_redraw()
+    yield 0.5
+    path = os.path.abspath(screenshot_path)
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    full = path + ".full.png"
+    with bpy.context.temp_override(window=window, area=area):
+        bpy.ops.screen.screenshot(filepath=full)
+    yield 0.2
+    image = bpy.data.images.load(full)
+    width, height = image.size
+    pixels = np.empty(width * height * image.channels, np.float32)
+    image.pixels.foreach_get(pixels)
+    pixels = pixels.reshape(height, width, image.channels)
+    x0, y0 = sidebar.x, sidebar.y  # window-relative, as the screenshot
+    top = y0 + sidebar.height
+    crop = pixels[max(y0, top - 330):top, x0:x0 + sidebar.width]  # the panel, not the empty region below it
+    panel = bpy.data.images.new("panel", crop.shape[1], crop.shape[0], alpha=True)
+    panel.pixels.foreach_set(crop.ravel())
+    panel.filepath_raw = path
+    panel.file_format = 'PNG'
+    panel.save()
+    os.remove(full)
+    log("saved the sidebar panel (%d x %d) to %s" % (crop.shape[1], crop.shape[0], path))
+
+
+def start():
+    try:
+        segrefine.register()
+        if os.environ.get("SEGREFINE_UI_FAKE"):
+            import fake_native
+            original = fake_native.refine
+            fake_native.refine = lambda *a, **k: original(*a, **dict(k, delay=0.4))
+            segrefine.native.set_module(fake_native)
+        log("Blender %s, Python %s, core: %s" % (bpy.app.version_string, sys.version.split()[0],
+                                                 segrefine.native.describe()))
+        runner = steps()
+
+        def tick():
+            try:
+                return next(runner)
+            except StopIteration:
+                return None
+            except Exception:
+                traceback.print_exc()
+                fail("exception in the test")
+        bpy.app.timers.register(tick, first_interval=1.0)
+    except Exception:
+        traceback.print_exc()
+        fail("set-up failed")
+
+
+start()
