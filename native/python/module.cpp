@@ -6,6 +6,7 @@ namespace py = pybind11;
 namespace segrefine::python {
 void bind_operators(py::module_& m);
 void bind_io(py::module_& m);
+void bind_refine(py::module_& m);
 }
 
 PYBIND11_MODULE(_segrefine, m) {
@@ -14,4 +15,5 @@ PYBIND11_MODULE(_segrefine, m) {
   m.attr("python_version") = PY_VERSION;
   segrefine::python::bind_operators(m);
   segrefine::python::bind_io(m);
+  segrefine::python::bind_refine(m);
 }

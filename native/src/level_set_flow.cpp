@@ -1,6 +1,7 @@
 #include "segrefine/level_set_flow.h"
 
-#include <Eigen/IterativeLinearSolvers>
+#include "segrefine/bicgstab.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -233,30 +234,42 @@ void LevelSetFlow::evolve(Band& band) {
     for (int i = 0; i < updated; ++i)
       update_(i) = band.phi(i) + dt_ * norm(i) * (div(i) - nu * g_(band.vertices[i]));
   } else {
-    // Linearised around phi^n: A = diag(norm) D diag(g / norm) G; values beyond the updated rows stay fixed.
-    const SparseMatrix A = norm.head(updated).asDiagonal() * band.D * (weight.asDiagonal() * band.G);
-    std::vector<Eigen::Triplet<double>> triplets;
-    triplets.reserve(A.nonZeros() + updated);
-    Vector rhs(updated);
+    // Linearised around phi^n: A = diag(norm) D diag(g / norm) G, values beyond the updated rows held fixed, so
+    // (I - dt A_uu) phi_u = phi_u^n + dt A_uf phi_f - dt nu g norm. Applied matrix-free.
+    Vector full = band.phi;
+    auto apply_A = [&](const Vector& x_full, Vector& y) {
+      y = norm.head(updated).cwiseProduct(band.D * weight.cwiseProduct(band.G * x_full));
+    };
+    full.head(updated).setZero();
+    Vector rhs;
+    apply_A(full, rhs);
+    rhs *= dt_;
+    for (int i = 0; i < updated; ++i) rhs(i) += band.phi(i) - dt_ * nu * g_(band.vertices[i]) * norm(i);
+    full.tail(full.size() - updated).setZero();
+    auto apply_M = [&](const Vector& x, Vector& y) {
+      full.head(updated) = x;
+      apply_A(full, y);
+      y = x - dt_ * y;
+    };
+    // diag(A)_ii = norm_i sum_k D(i, k) weight_k G(k, i): G's rows are sorted, so each G(k, i) is a binary search.
+    Vector inverse_diagonal(updated);
     for (int i = 0; i < updated; ++i) {
-      rhs(i) = band.phi(i) - dt_ * nu * g_(band.vertices[i]) * norm(i);
-      triplets.emplace_back(i, i, 1.0);
-      for (SparseMatrix::InnerIterator it(A, i); it; ++it) {
-        if (it.col() < updated)
-          triplets.emplace_back(i, static_cast<int>(it.col()), -dt_ * it.value());
-        else
-          rhs(i) += dt_ * it.value() * band.phi(it.col());
+      double a = 0;
+      for (SparseMatrix::InnerIterator it(band.D, i); it; ++it) {
+        const int k = static_cast<int>(it.col());
+        const int* begin = band.G.innerIndexPtr() + band.G.outerIndexPtr()[k];
+        const int* end = band.G.innerIndexPtr() + band.G.outerIndexPtr()[k + 1];
+        const int* found = std::lower_bound(begin, end, i);
+        if (found != end && *found == i) a += it.value() * weight(k) * band.G.valuePtr()[found - band.G.innerIndexPtr()];
       }
+      inverse_diagonal(i) = 1 / (1 - dt_ * norm(i) * a);
     }
-    SparseMatrix M(updated, updated);
-    M.setFromTriplets(triplets.begin(), triplets.end());
-    Eigen::BiCGSTAB<SparseMatrix, Eigen::DiagonalPreconditioner<double>> solver;
-    solver.setTolerance(1e-10);
-    solver.setMaxIterations(200);
-    solver.compute(M);
-    update_ = solver.solveWithGuess(rhs, band.phi.head(updated));
-    if (solver.info() != Eigen::Success || !update_.allFinite())
-      throw std::runtime_error("semi-implicit step: BiCGSTAB did not converge (try the explicit scheme)");
+    update_ = band.phi.head(updated);
+    const SolveReport solve = bicgstab(apply_M, inverse_diagonal, rhs, update_, 1e-8, 300);
+    last_solver_iterations_ = std::max(last_solver_iterations_, solve.iterations);
+    if (!solve.converged || !update_.allFinite())
+      throw std::runtime_error("semi-implicit step: BiCGSTAB did not converge (relative residual " +
+                               std::to_string(solve.relative_residual) + "); try the explicit scheme");
   }
 }
 

@@ -32,8 +32,9 @@ struct FlowOptions {
   // Balloon force nu of Section 7.1, weighted by g: nu > 0 grows every balloon phase (shrinks it for nu < 0).
   double balloon = 0;
   double epsilon = 1e-3;  // |grad U| is regularised as sqrt(|grad U|^2 + epsilon^2) (DESIGN.md note 5)
-  // Converged when, over `convergence_periods` consecutive reinitialisation periods, the zero set moved less than
-  // convergence_tolerance mean edge lengths and no vertex changed phase.
+  // Converged when, over `convergence_periods` consecutive reinitialisation periods, no edge crossing of the curves
+  // moved more than convergence_tolerance mean edge lengths (scaled down for periods shorter in time than
+  // reinit_interval steps of h^2, as explicit steps are), or J changed by less than 1% of that fraction.
   double convergence_tolerance = 0.02;
   int convergence_periods = 2;
 };
@@ -66,6 +67,8 @@ class LevelSetFlow {
   // Vertices in at least one band.
   int band_size() const { return static_cast<int>(band_vertices_.size()); }
   double time_step() const { return dt_; }
+  // Most BiCGSTAB iterations any semi-implicit solve needed so far.
+  int solver_iterations() const { return last_solver_iterations_; }
   double mean_edge_length() const { return mean_edge_; }
   // Largest |phi now - phi at the last reinitialisation| near the zero sets.
   double motion_since_reinitialise() const;
@@ -104,6 +107,7 @@ class LevelSetFlow {
   bool initialised_ = false;
   bool band_exhausted_ = false;
   double dt_ = 0, mean_edge_ = 0, small_edge_ = 0, reach_ = 0;
+  int last_solver_iterations_ = 0;
 
   // Per-vertex (band, local index) entries of the vertices in some band (CSR over band_vertices_).
   std::vector<int> band_vertices_, entry_offset_, entry_band_, entry_local_;

@@ -1,0 +1,84 @@
+// Segmentation refinement (Algorithm 1): the top-level call shared by the Python module, the command line, the
+// add-on and the benchmarks.
+#pragma once
+
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "segrefine/colour.h"
+#include "segrefine/concavity.h"
+#include "segrefine/level_set_flow.h"
+#include "segrefine/zero_level_set.h"
+
+namespace segrefine {
+
+enum class Criterion {
+  Concavity,     // g of Eq. 5 from the minimal principal curvature (the minima rule)
+  Constriction,  // g = 1: curvature flow, curves settle at local constrictions (Section 7.2)
+  Colour,        // g from the colour gradient (Section 7.1): RefineOptions::vertex_colours
+  Custom,        // g given by the caller (RefineOptions::indicator)
+};
+
+struct RefineOptions {
+  Criterion criterion = Criterion::Concavity;
+  ConcavityOptions concavity;
+  Colours vertex_colours;  // #V sRGB in [0, 1], used with Criterion::Colour (corner colours: see colour.h)
+  ColourOptions colour;
+  Vector indicator;  // #V g in [0, 1], used with Criterion::Custom
+  FlowOptions flow;
+  // The paper's single level set U with alternating signs: only for segmentations whose adjacency graph is
+  // two-colourable (kept to compare against; the default handles any segmentation).
+  bool single_level_set = false;
+  // Called every reinitialisation period with the fraction done and the current curves; returning false cancels
+  // (refine then throws Cancelled).
+  std::function<bool(double, const ZeroLevelSet&)> progress;
+};
+
+struct Cancelled : std::runtime_error {
+  Cancelled() : std::runtime_error("refinement cancelled") {}
+};
+
+struct TopologyEvent {
+  std::string kind;  // "vanished", "split" or "merged"
+  int label = -1;
+  int step = 0;      // step at which it was observed (end of a reinitialisation period)
+  int components_before = 0, components_after = 0;
+};
+
+struct RefineReport {
+  int steps = 0;
+  bool converged = false;
+  std::string reason;  // "stationary" (zero set stopped moving) or "step cap"
+  double seconds_precompute = 0, seconds_flow = 0, seconds_output = 0;
+  double seconds_steps = 0;         // the part of seconds_flow spent in flow steps (the rest: reinitialisation)
+  double seconds_bare_product = 0;  // one bare band operator product at the end (LevelSetFlow::bare_product_seconds)
+  int band_size = 0;  // vertices in the bands at the end (largest over the run in max_band_size)
+  int max_band_size = 0;
+  int reinitialisations = 0;
+  double time_step = 0, gamma = 0, mean_edge_length = 0;
+  int curve_count = 0;
+  double curve_length = 0;
+  double energy_before = 0, energy_after = 0;  // J of Eq. 2 over all curves
+  std::vector<double> energy_history;          // J after each reinitialisation period
+  std::vector<int> fit_kind_counts;             // vertices per FitKind
+  std::vector<TopologyEvent> events;
+};
+
+struct RefineResult {
+  IntVector face_labels;    // #F refined labels (area majority, DESIGN.md note 12); -1 stays "unlabelled"
+  IntVector vertex_labels;  // #V
+  ZeroLevelSet curves;      // the refined boundaries, labelled with the caller's labels
+  Vector indicator;         // #V g used
+  RefineReport report;
+};
+
+// Refines the segmentation face_labels (#F, labels >= 0, or -1 for unlabelled faces; a label's faces need not be
+// connected). Throws std::invalid_argument for invalid meshes, labels or options.
+RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_labels, const RefineOptions& options);
+
+// J of Eq. 2: the length of the curves weighted by g interpolated along them.
+double curve_energy(const ZeroLevelSet& curves, const Faces& F, const Vector& g);
+
+}  // namespace segrefine

@@ -1,0 +1,312 @@
+#include "segrefine/refine.h"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <sstream>
+
+#include "segrefine/labels.h"
+
+namespace segrefine {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+void check_labels(const IntVector& face_labels, int num_faces) {
+  if (face_labels.size() != num_faces) {
+    std::ostringstream s;
+    s << "face_labels has " << face_labels.size() << " entries for " << num_faces << " faces";
+    throw std::invalid_argument(s.str());
+  }
+  for (Eigen::Index f = 0; f < face_labels.size(); ++f)
+    if (face_labels(f) < -1) {
+      std::ostringstream s;
+      s << "face_labels[" << f << "] = " << face_labels(f) << " is not a label (-1 or a non-negative integer)";
+      throw std::invalid_argument(s.str());
+    }
+}
+
+Vector indicator_for(const Vertices& V, const Faces& F, const DifferentialOperators& ops, const RefineOptions& options,
+                     double& gamma) {
+  switch (options.criterion) {
+    case Criterion::Concavity:
+      return concavity_indicator(V, F, ops, options.concavity, &gamma);
+    case Criterion::Constriction:
+      return Vector::Ones(V.rows());
+    case Criterion::Colour:
+      return colour_indicator(V, ops, options.vertex_colours, options.colour, &gamma);
+    case Criterion::Custom:
+      if (options.indicator.size() != V.rows())
+        throw std::invalid_argument("the custom indicator needs one value per vertex");
+      for (Eigen::Index v = 0; v < V.rows(); ++v)
+        if (!(options.indicator(v) >= 0 && options.indicator(v) <= 1))
+          throw std::invalid_argument("indicator[" + std::to_string(v) + "] is not in [0, 1]");
+      return options.indicator;
+  }
+  throw std::invalid_argument("unknown criterion");
+}
+
+// Two colours for the segment adjacency graph (the paper's single U), or a clear error naming an odd cycle's edge.
+std::map<int, int> two_colouring(const MeshTopology& t, const IntVector& face_labels) {
+  std::map<int, std::vector<int>> adjacent;
+  for (Eigen::Index e = 0; e < t.edges.rows(); ++e) {
+    const int f = t.edge_faces(e, 0), g = t.edge_faces(e, 1);
+    if (g < 0 || face_labels(f) == face_labels(g)) continue;
+    adjacent[face_labels(f)].push_back(face_labels(g));
+    adjacent[face_labels(g)].push_back(face_labels(f));
+  }
+  std::map<int, int> colour;
+  for (Eigen::Index f = 0; f < face_labels.size(); ++f) {
+    if (colour.count(face_labels(f))) continue;
+    std::vector<int> queue = {face_labels(f)};
+    colour[face_labels(f)] = 0;
+    for (size_t head = 0; head < queue.size(); ++head) {
+      const int a = queue[head];
+      for (int b : adjacent[a]) {
+        auto it = colour.find(b);
+        if (it == colour.end()) {
+          colour[b] = 1 - colour[a];
+          queue.push_back(b);
+        } else if (it->second == colour[a]) {
+          std::ostringstream s;
+          s << "single_level_set needs a two-colourable segmentation, but segments " << a << " and " << b
+            << " are adjacent and close an odd cycle; use the default multi-phase mode";
+          throw std::invalid_argument(s.str());
+        }
+      }
+    }
+  }
+  return colour;
+}
+
+// (edge, position along it) of every edge crossing of the curves, sorted by edge.
+std::vector<std::pair<int, double>> crossings(const ZeroLevelSet& z) {
+  std::vector<std::pair<int, double>> out;
+  for (const auto& c : z.curves)
+    for (const auto& p : c.points)
+      if (p.edge >= 0) out.emplace_back(p.edge, p.edge_t);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Largest displacement of a crossing between two extractions (both ways): a crossing on an edge crossed before
+// moved along it; one on a newly crossed edge moved from the nearest old crossing on an edge sharing a vertex with
+// it (a curve passing through a vertex hops between its edges without moving), else by the whole edge.
+double crossing_motion(const std::vector<std::pair<int, double>>& before,
+                       const std::vector<std::pair<int, double>>& after, const Vertices& V, const MeshTopology& t) {
+  auto point = [&](int e, double u) -> Vec3 { return (1 - u) * V.row(t.edges(e, 0)) + u * V.row(t.edges(e, 1)); };
+  auto one_way = [&](const std::vector<std::pair<int, double>>& from, const std::vector<std::pair<int, double>>& to) {
+    auto find = [&](int e) {
+      auto it = std::lower_bound(to.begin(), to.end(), std::make_pair(e, -1.0));
+      return (it != to.end() && it->first == e) ? it : to.end();
+    };
+    double motion = 0;
+    for (const auto& [e, u] : from) {
+      const Vec3 p = point(e, u);
+      double best = (V.row(t.edges(e, 0)) - V.row(t.edges(e, 1))).norm();
+      auto same = find(e);
+      if (same != to.end()) {
+        best = std::min(best, (point(e, same->second) - p).norm());
+      } else {
+        for (int k = 0; k < 2; ++k)
+          for (int f : t.vertex_faces[t.edges(e, k)])
+            for (int c = 0; c < 3; ++c) {
+              auto other = find(t.face_edges(f, c));
+              if (other != to.end()) best = std::min(best, (point(other->first, other->second) - p).norm());
+            }
+      }
+      motion = std::max(motion, best);
+    }
+    return motion;
+  };
+  return std::max(one_way(after, before), one_way(before, after));
+}
+
+}  // namespace
+
+double curve_energy(const ZeroLevelSet& curves, const Faces& F, const Vector& g) {
+  auto g_at = [&](const CurvePoint& p) {
+    return p.barycentric(0) * g(F(p.face, 0)) + p.barycentric(1) * g(F(p.face, 1)) +
+           p.barycentric(2) * g(F(p.face, 2));
+  };
+  double J = 0;
+  for (const auto& c : curves.curves) {
+    const size_t n = c.points.size();
+    for (size_t i = 0; i + 1 < n + (c.closed ? 1 : 0); ++i) {
+      const CurvePoint& p = c.points[i];
+      const CurvePoint& q = c.points[(i + 1) % n];
+      J += (p.xyz - q.xyz).norm() * 0.5 * (g_at(p) + g_at(q));
+    }
+  }
+  return J;
+}
+
+RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_labels, const RefineOptions& options) {
+  const auto start = Clock::now();
+  RefineResult result;
+  RefineReport& report = result.report;
+  const DifferentialOperators ops = build_operators(V, F);
+  const MeshTopology& t = ops.topology;
+  check_labels(face_labels, t.num_faces);
+  if (options.flow.max_steps < 0) throw std::invalid_argument("max_steps must be non-negative");
+  result.indicator = indicator_for(V, F, ops, options, report.gamma);
+  const Vector& g = result.indicator;
+  report.fit_kind_counts.assign(4, 0);
+  for (const auto& fit : ops.fits) ++report.fit_kind_counts[static_cast<int>(fit.kind)];
+
+  // Phases: one per label (the unlabelled -1 included), or the two colours of the single level set.
+  std::vector<int> label_of_phase;
+  std::map<int, int> phase_of_label;
+  if (options.single_level_set) {
+    phase_of_label = two_colouring(t, face_labels);
+    label_of_phase = {0, 1};
+  } else {
+    for (Eigen::Index f = 0; f < face_labels.size(); ++f) phase_of_label.emplace(face_labels(f), 0);
+    for (auto& [label, phase] : phase_of_label) {
+      phase = static_cast<int>(label_of_phase.size());
+      label_of_phase.push_back(label);
+    }
+  }
+  const int num_phases = static_cast<int>(label_of_phase.size());
+  IntVector face_phases(t.num_faces);
+  for (int f = 0; f < t.num_faces; ++f) face_phases(f) = phase_of_label.at(face_labels(f));
+  const IntVector initial_vertex_labels = vertex_labels_from_faces(V, F, t, face_labels);
+  const IntVector initial_phases = vertex_labels_from_faces(V, F, t, face_phases);
+  // The balloon grows segments into unlabelled space; in single level set mode it grows colour 0.
+  std::vector<char> balloon_phase(num_phases, 1);
+  if (options.single_level_set)
+    balloon_phase[1] = 0;
+  else if (phase_of_label.count(-1))
+    balloon_phase[phase_of_label.at(-1)] = 0;
+
+  LevelSetFlow flow(V, F, ops, g, initial_phases, num_phases, options.flow, balloon_phase);
+  auto extract = [&]() {
+    return extract_zero_level_set(V, F, t, flow.vertex_phases(),
+                                  [&](int v, int phase) { return flow.phi(v, phase); });
+  };
+  report.energy_before = curve_energy(extract(), F, g);
+  report.time_step = flow.time_step();
+  report.mean_edge_length = flow.mean_edge_length();
+  report.max_band_size = flow.band_size();
+  report.seconds_precompute = seconds_since(start);
+
+  // Algorithm 1, Steps 2-5.
+  const auto flow_start = Clock::now();
+  std::vector<int> components_before;
+  label_components(t, initial_phases, components_before);
+  std::vector<std::pair<int, double>> previous_crossings = crossings(extract());
+  int quiet_periods = 0, period_steps = 0;
+  report.reason = "step cap";
+  for (int step = 1; step <= options.flow.max_steps; ++step) {
+    const auto step_start = Clock::now();
+    flow.step();
+    report.seconds_steps += seconds_since(step_start);
+    report.steps = step;
+    ++period_steps;
+    if (period_steps < options.flow.reinit_interval && !flow.band_exhausted() && step < options.flow.max_steps)
+      continue;
+    // End of a period: convergence test (DESIGN.md note 11), progress, then Step 1 again. The crossings' motion is
+    // compared with the tolerance scaled by the period's duration, relative to reinit_interval steps of h^2, so
+    // the small explicit steps are not mistaken for convergence.
+    const ZeroLevelSet current = extract();
+    const auto now_crossings = crossings(current);
+    const double h = flow.mean_edge_length();
+    const double duration = period_steps * flow.time_step() / (options.flow.reinit_interval * h * h);
+    const double scale = std::min(1.0, duration);
+    const double motion = crossing_motion(previous_crossings, now_crossings, V, t);
+    const double energy = curve_energy(current, F, g);
+    const double previous_energy = report.energy_history.empty() ? report.energy_before : report.energy_history.back();
+    // A curve through a vertex may hop between that vertex's edges while J stays put: stationary J counts too.
+    const bool quiet = motion < options.flow.convergence_tolerance * h * scale ||
+                       std::abs(previous_energy - energy) <= 0.01 * options.flow.convergence_tolerance * scale * energy;
+    quiet_periods = quiet ? quiet_periods + 1 : 0;
+    previous_crossings = now_crossings;
+    report.energy_history.push_back(energy);
+    if (options.progress &&
+        !options.progress(static_cast<double>(step) / std::max(1, options.flow.max_steps), current))
+      throw Cancelled();
+    period_steps = 0;
+    if (quiet_periods >= options.flow.convergence_periods) {
+      report.converged = true;
+      report.reason = "stationary";
+      break;
+    }
+    if (step < options.flow.max_steps) {
+      flow.reinitialise();
+      ++report.reinitialisations;
+      report.max_band_size = std::max(report.max_band_size, flow.band_size());
+    }
+  }
+  report.seconds_flow = seconds_since(flow_start);
+  report.seconds_bare_product = flow.bare_product_seconds(5);
+
+  // Output: curves, vertex and face labels in the caller's labels, topology events.
+  const auto output_start = Clock::now();
+  const IntVector& phases = flow.vertex_phases();
+  ZeroLevelSet curves = extract();
+  const IntVector face_phase_out =
+      face_labels_from_phases(F, phases, [&](int v, int phase) { return flow.phi(v, phase); });
+  std::vector<int> components_after;
+  const IntVector component = label_components(t, phases, components_after);
+  components_after.resize(num_phases, 0);
+  components_before.resize(num_phases, 0);
+  result.vertex_labels.resize(t.num_vertices);
+  if (options.single_level_set) {
+    // Each component of a colour takes the original label most of its (originally same-coloured) vertices had.
+    std::map<int, std::map<int, int>> votes;
+    for (int v = 0; v < t.num_vertices; ++v)
+      if (phase_of_label.at(initial_vertex_labels(v)) == phases(v)) ++votes[component(v)][initial_vertex_labels(v)];
+    std::map<int, int> label_of_component;
+    for (const auto& [c, count] : votes)
+      label_of_component[c] = std::max_element(count.begin(), count.end(), [](auto& a, auto& b) {
+                                return a.second < b.second;
+                              })->first;
+    for (int v = 0; v < t.num_vertices; ++v) {
+      auto it = label_of_component.find(component(v));
+      result.vertex_labels(v) = it != label_of_component.end() ? it->second : initial_vertex_labels(v);
+    }
+    result.face_labels.resize(t.num_faces);
+    for (int f = 0; f < t.num_faces; ++f) {
+      result.face_labels(f) = result.vertex_labels(F(f, 0));
+      for (int k = 0; k < 3; ++k)
+        if (phases(F(f, k)) == face_phase_out(f)) result.face_labels(f) = result.vertex_labels(F(f, k));
+    }
+    for (auto& c : curves.curves) {
+      // Name each side by the label of a vertex of the first crossed face on that side.
+      const CurvePoint& p = c.points.front();
+      for (int k = 0; k < 3; ++k) {
+        const int v = F(p.face, k);
+        (phases(v) == c.label_a ? c.label_a : c.label_b) = result.vertex_labels(v);
+      }
+      if (c.label_a > c.label_b) std::swap(c.label_a, c.label_b);
+    }
+  } else {
+    for (int v = 0; v < t.num_vertices; ++v) result.vertex_labels(v) = label_of_phase[phases(v)];
+    result.face_labels.resize(t.num_faces);
+    for (int f = 0; f < t.num_faces; ++f) result.face_labels(f) = label_of_phase[face_phase_out(f)];
+    for (auto& c : curves.curves) {
+      c.label_a = label_of_phase[c.label_a];
+      c.label_b = label_of_phase[c.label_b];
+      if (c.label_a > c.label_b) std::swap(c.label_a, c.label_b);
+    }
+    for (int p = 0; p < num_phases; ++p) {
+      TopologyEvent event{"", label_of_phase[p], report.steps, components_before[p], components_after[p]};
+      if (components_before[p] > 0 && components_after[p] == 0) event.kind = "vanished";
+      else if (components_after[p] > components_before[p]) event.kind = "split";
+      else if (components_after[p] < components_before[p]) event.kind = "merged";
+      if (!event.kind.empty()) report.events.push_back(event);
+    }
+  }
+  report.energy_after = curve_energy(curves, F, g);
+  report.curve_count = static_cast<int>(curves.curves.size());
+  for (const auto& c : curves.curves) report.curve_length += curve_length(c);
+  report.band_size = flow.band_size();
+  result.curves = std::move(curves);
+  report.seconds_output = seconds_since(output_start);
+  return result;
+}
+
+}  // namespace segrefine

@@ -1,0 +1,297 @@
+// Properties of the refinement flow (issue 3): curve-shortening rates, constrictions, creases, topology events,
+// junctions and odd cycles, energy decrease, points on faces, determinism, scheme agreement.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "flow_meshes.h"
+#include "segrefine/refine.h"
+
+using namespace segrefine;
+using flow_meshes::label_faces;
+
+namespace {
+
+// Mean and max distance from the curve points to a predicate-defined target, and the point count.
+struct Stats {
+  double mean = 0, max = 0;
+  int points = 0;
+};
+Stats distances(const ZeroLevelSet& z, const std::function<double(const Vec3&)>& distance) {
+  Stats s;
+  for (const auto& c : z.curves)
+    for (const auto& p : c.points) {
+      const double d = std::abs(distance(p.xyz));
+      s.mean += d;
+      s.max = std::max(s.max, d);
+      ++s.points;
+    }
+  if (s.points) s.mean /= s.points;
+  return s;
+}
+
+double total_length(const ZeroLevelSet& z) {
+  double l = 0;
+  for (const auto& c : z.curves) l += curve_length(c);
+  return l;
+}
+
+void expect_points_on_faces(const Vertices& V, const Faces& F, const ZeroLevelSet& z) {
+  for (const auto& c : z.curves)
+    for (const auto& p : c.points) {
+      ASSERT_GE(p.face, 0);
+      EXPECT_NEAR(p.barycentric.sum(), 1.0, 1e-12);
+      EXPECT_GE(p.barycentric.minCoeff(), -1e-12);
+      const Vec3 q = p.barycentric(0) * Vec3(V.row(F(p.face, 0))) + p.barycentric(1) * Vec3(V.row(F(p.face, 1))) +
+                     p.barycentric(2) * Vec3(V.row(F(p.face, 2)));
+      EXPECT_LT((q - p.xyz).norm(), 1e-12);
+    }
+}
+
+test_meshes::Mesh square_grid(int n, double half) {
+  auto m = test_meshes::grid(n, n);
+  m.V.leftCols(2) = (m.V.leftCols(2).array() * 2 * half - half).matrix();
+  return m;
+}
+
+}  // namespace
+
+// Curve-shortening flow of a circle on a plane: r(t)^2 = r0^2 - 2t.
+TEST(Refine, CircleShrinksAsCurveShorteningPredicts) {
+  const int n = 80;
+  const auto m = square_grid(n, 1.0);  // h = 0.025
+  const double r0 = 0.5, h = 2.0 / n;
+  const IntVector labels = label_faces(m, [&](const Vec3& c) { return c.head<2>().norm() < r0 ? 1 : 0; });
+  for (Scheme scheme : {Scheme::Explicit, Scheme::SemiImplicit}) {
+    RefineOptions options;
+    options.criterion = Criterion::Constriction;
+    options.flow.scheme = scheme;
+    options.flow.convergence_tolerance = 0;  // a shrinking circle never stops: run a fixed time
+    // Start from the curve as it is after initialisation: measure r0 there, not from the face labels.
+    options.flow.max_steps = 0;
+    const RefineResult start = refine(m.V, m.F, labels, options);
+    const Stats initial = distances(start.curves, [](const Vec3& p) { return p.head<2>().norm(); });
+    const double dt = scheme == Scheme::Explicit ? 0.1 * h * h : h * h;
+    const double T = 0.06;
+    options.flow.time_step = dt;
+    options.flow.max_steps = static_cast<int>(std::lround(T / dt));
+    const RefineResult end = refine(m.V, m.F, labels, options);
+    const Stats final_radius = distances(end.curves, [](const Vec3& p) { return p.head<2>().norm(); });
+    const double predicted = std::sqrt(initial.mean * initial.mean - 2 * T);
+    // Tolerance: a quarter of an edge on the radius (the grid's diagonals make the flow slightly anisotropic).
+    EXPECT_NEAR(final_radius.mean, predicted, 0.25 * h) << (scheme == Scheme::Explicit ? "explicit" : "semi-implicit");
+    EXPECT_EQ(end.curves.curves.size(), 1u);
+    EXPECT_TRUE(end.curves.curves[0].closed);
+    expect_points_on_faces(m.V, m.F, end.curves);
+  }
+}
+
+// A loop on a tube with a neck settles at the narrowest circumference (g = 1).
+TEST(Refine, LoopSettlesAtTheNeck) {
+  const int rings = 60;
+  const auto m = flow_meshes::revolution(48, rings, [](double s) {
+    const double z = 2 * s - 1;
+    return Eigen::Vector2d(1.0 - 0.5 * std::exp(-z * z / 0.18), z);
+  });
+  const double h = 2.0 / rings;
+  const IntVector labels = label_faces(m, [](const Vec3& c) { return c.z() < 0.45 ? 0 : 1; });
+  RefineOptions options;
+  options.criterion = Criterion::Constriction;
+  options.flow.max_steps = 3000;
+  const RefineResult r = refine(m.V, m.F, labels, options);
+  EXPECT_TRUE(r.report.converged) << r.report.reason;
+  const Stats s = distances(r.curves, [](const Vec3& p) { return p.z(); });
+  EXPECT_LT(s.max, h) << "within one edge length of the neck";
+  EXPECT_EQ(r.curves.curves.size(), 1u);
+}
+
+// Two cylinders joined by a flat step: a jagged boundary 2-4 rings above the concave crease ends on it.
+TEST(Refine, JaggedBoundaryMovesOntoConcaveCrease) {
+  // Profile by arc length: big cylinder (r = 1, z in [-1, 0]), annulus (z = 0, r 1 -> 0.5), small cylinder
+  // (r = 0.5, z in [0, 1]); uniform spacing puts the crease (r = 0.5, z = 0) on a ring of vertices.
+  const int rings = 100;  // total profile length 2.5: h = 0.025 along the profile
+  const auto m = flow_meshes::revolution(80, rings, [](double s) {
+    const double a = 2.5 * s;
+    if (a < 1) return Eigen::Vector2d(1.0, a - 1);
+    if (a < 1.5) return Eigen::Vector2d(1.0 - (a - 1), 0.0);
+    return Eigen::Vector2d(0.5, a - 1.5);
+  });
+  const double h = 0.025;
+  const IntVector labels = label_faces(m, [&](const Vec3& c) {
+    const double angle = std::atan2(c.y(), c.x());
+    const double offset = (2 + 2 * (std::sin(7 * angle) > 0 ? 1 : 0) + (std::cos(23 * angle) > 0.5 ? 1 : 0)) * h;
+    return (c.z() > offset && c.head<2>().norm() < 0.75) ? 1 : 0;
+  });
+  RefineOptions options;
+  options.flow.max_steps = 2000;
+  options.progress = [](double, const ZeroLevelSet&) { return true; };
+  const RefineResult r = refine(m.V, m.F, labels, options);
+  RefineOptions no_flow = options;
+  no_flow.flow.max_steps = 0;
+  const RefineResult start = refine(m.V, m.F, labels, no_flow);
+  const auto crease_distance = [](const Vec3& p) {
+    return Eigen::Vector2d(p.head<2>().norm() - 0.5, p.z()).norm();
+  };
+  const Stats s = distances(r.curves, crease_distance);
+  EXPECT_LT(s.mean, 0.5 * h) << "mean distance to the crease, in edge lengths: " << s.mean / h;
+  EXPECT_LT(total_length(r.curves), total_length(start.curves)) << "shorter";
+  EXPECT_LT(r.report.energy_after, r.report.energy_before);
+  // Energy never increases by more than reinitialisation noise (1% of J) between periods.
+  double previous = r.report.energy_before;
+  for (double J : r.report.energy_history) {
+    EXPECT_LT(J, previous * 1.01 + 1e-12);
+    previous = std::min(previous, J);
+  }
+  expect_points_on_faces(m.V, m.F, r.curves);
+}
+
+// A boundary already on a sharp concave crease stays within half an edge of it (DESIGN.md note 8b).
+TEST(Refine, GoodBoundaryOnCreaseStays) {
+  const int rings = 100;
+  const auto m = flow_meshes::revolution(80, rings, [](double s) {
+    const double a = 2.5 * s;
+    if (a < 1) return Eigen::Vector2d(1.0, a - 1);
+    if (a < 1.5) return Eigen::Vector2d(1.0 - (a - 1), 0.0);
+    return Eigen::Vector2d(0.5, a - 1.5);
+  });
+  const double h = 0.025;
+  const IntVector labels = label_faces(m, [](const Vec3& c) { return (c.z() > 0 && c.head<2>().norm() < 0.75) ? 1 : 0; });
+  RefineOptions options;
+  options.flow.max_steps = 1000;
+  const RefineResult r = refine(m.V, m.F, labels, options);
+  const Stats s = distances(r.curves, [](const Vec3& p) {
+    return Eigen::Vector2d(p.head<2>().norm() - 0.5, p.z()).norm();
+  });
+  EXPECT_LT(s.max, 0.5 * h);
+}
+
+// Three sectors of a disc meeting at its centre, and five sectors around a tube (an odd cycle without junctions):
+// the multi-phase flow keeps a partition, every vertex has exactly one label, curves meet at one junction.
+TEST(Refine, JunctionAndOddCycleKeepAPartition) {
+  const auto disc = square_grid(40, 1.0);
+  const IntVector sectors = label_faces(disc, [](const Vec3& c) {
+    const double a = std::atan2(c.y(), c.x()) + M_PI;  // [0, 2 pi]
+    return std::min(2, static_cast<int>(a / (2 * M_PI / 3)));
+  });
+  RefineOptions options;
+  options.criterion = Criterion::Constriction;
+  options.flow.max_steps = 200;
+  const RefineResult r = refine(disc.V, disc.F, sectors, options);
+  std::set<int> seen(r.vertex_labels.data(), r.vertex_labels.data() + r.vertex_labels.size());
+  EXPECT_EQ(seen, (std::set<int>{0, 1, 2}));
+  EXPECT_EQ(r.curves.junctions.size(), 1u);
+  EXPECT_EQ(r.curves.curves.size(), 3u);
+  for (const auto& c : r.curves.curves) EXPECT_FALSE(c.closed);
+  expect_points_on_faces(disc.V, disc.F, r.curves);
+
+  const auto tube = flow_meshes::revolution(50, 20, [](double s) { return Eigen::Vector2d(1.0, s); });
+  const IntVector five = label_faces(tube, [](const Vec3& c) {
+    return std::min(4, static_cast<int>((std::atan2(c.y(), c.x()) + M_PI) / (2 * M_PI / 5)));
+  });
+  RefineOptions single = options;
+  single.single_level_set = true;
+  EXPECT_THROW(refine(tube.V, tube.F, five, single), std::invalid_argument);
+  const RefineResult odd = refine(tube.V, tube.F, five, options);
+  EXPECT_EQ(odd.curves.curves.size(), 5u);
+  std::set<int> five_seen(odd.vertex_labels.data(), odd.vertex_labels.data() + odd.vertex_labels.size());
+  EXPECT_EQ(five_seen.size(), 5u);
+}
+
+// Topology events: a circle on a plane shrinks under curvature flow until its segment vanishes cleanly.
+TEST(Refine, SegmentVanishesCleanly) {
+  const auto m = square_grid(40, 1.0);
+  const IntVector labels = label_faces(m, [](const Vec3& c) { return c.head<2>().norm() < 0.2 ? 1 : 0; });
+  RefineOptions options;
+  options.criterion = Criterion::Constriction;
+  options.flow.max_steps = 400;
+  const RefineResult r = refine(m.V, m.F, labels, options);
+  EXPECT_TRUE(r.curves.curves.empty());
+  EXPECT_EQ((r.face_labels.array() == 1).count(), 0);
+  ASSERT_EQ(r.report.events.size(), 1u);
+  EXPECT_EQ(r.report.events[0].kind, "vanished");
+  EXPECT_EQ(r.report.events[0].label, 1);
+  EXPECT_TRUE(r.report.converged);
+}
+
+// A dumbbell-shaped region splits into two (the paper's Fig. 5) and two nearby discs merge.
+TEST(Refine, SplitAndMerge) {
+  const auto m = square_grid(60, 1.0);
+  // Two discs of radius 0.3 joined by a thin bar: curvature flow pinches the bar.
+  const IntVector dumbbell = label_faces(m, [](const Vec3& c) {
+    const bool discs = (c.head<2>() - Eigen::Vector2d(-0.5, 0)).norm() < 0.3 ||
+                       (c.head<2>() - Eigen::Vector2d(0.5, 0)).norm() < 0.3;
+    return (discs || (std::abs(c.y()) < 0.04 && std::abs(c.x()) < 0.5)) ? 1 : 0;
+  });
+  RefineOptions options;
+  options.criterion = Criterion::Constriction;
+  options.flow.max_steps = 60;
+  options.flow.convergence_tolerance = 0;
+  const RefineResult split = refine(m.V, m.F, dumbbell, options);
+  EXPECT_EQ(split.curves.curves.size(), 2u);
+  ASSERT_FALSE(split.report.events.empty());
+  EXPECT_EQ(split.report.events[0].kind, "split");
+
+  // Two discs 1.5 edges apart, grown towards each other by the balloon force: they merge into one.
+  const IntVector pair = label_faces(m, [](const Vec3& c) {
+    return ((c.head<2>() - Eigen::Vector2d(-0.2, 0)).norm() < 0.17 ||
+            (c.head<2>() - Eigen::Vector2d(0.2, 0)).norm() < 0.17) ? 1 : 0;
+  });
+  RefineOptions grow = options;
+  grow.flow.balloon = 0.0;
+  grow.flow.max_steps = 0;
+  EXPECT_EQ(refine(m.V, m.F, pair, grow).curves.curves.size(), 2u);
+  // The balloon grows phase 1 and 0 alike unless one is unlabelled: make the outside unlabelled (-1).
+  IntVector pair_unlabelled = pair;
+  for (Eigen::Index f = 0; f < pair.size(); ++f) pair_unlabelled(f) = pair(f) == 1 ? 1 : -1;
+  grow.flow.balloon = 4.0;
+  grow.flow.max_steps = 40;
+  const RefineResult merged = refine(m.V, m.F, pair_unlabelled, grow);
+  EXPECT_EQ(merged.curves.curves.size(), 1u);
+  ASSERT_FALSE(merged.report.events.empty());
+  EXPECT_EQ(merged.report.events[0].kind, "merged");
+}
+
+TEST(Refine, DeterministicAndSchemesAgree) {
+  const int rings = 60;
+  const auto m = flow_meshes::revolution(48, rings, [](double s) {
+    const double z = 2 * s - 1;
+    return Eigen::Vector2d(1.0 - 0.5 * std::exp(-z * z / 0.18), z);
+  });
+  const double h = 2.0 / rings;
+  const IntVector labels = label_faces(m, [](const Vec3& c) { return c.z() < 0.3 ? 0 : 1; });
+  RefineOptions options;
+  options.criterion = Criterion::Constriction;
+  options.flow.max_steps = 20000;
+  const RefineResult a = refine(m.V, m.F, labels, options);
+  const RefineResult b = refine(m.V, m.F, labels, options);
+  ASSERT_EQ(a.curves.curves.size(), b.curves.curves.size());
+  for (size_t i = 0; i < a.curves.curves.size(); ++i)
+    for (size_t j = 0; j < a.curves.curves[i].points.size(); ++j)
+      EXPECT_EQ(a.curves.curves[i].points[j].xyz, b.curves.curves[i].points[j].xyz);
+  EXPECT_EQ(a.face_labels, b.face_labels);
+
+  RefineOptions explicit_options = options;
+  explicit_options.flow.scheme = Scheme::Explicit;
+  const RefineResult e = refine(m.V, m.F, labels, explicit_options);
+  EXPECT_TRUE(a.report.converged);
+  EXPECT_TRUE(e.report.converged);
+  const Stats sa = distances(a.curves, [](const Vec3& p) { return p.z(); });
+  const Stats se = distances(e.curves, [](const Vec3& p) { return p.z(); });
+  EXPECT_NEAR(sa.mean, se.mean, 0.25 * h) << "both schemes settle at the same place (within a quarter edge)";
+}
+
+TEST(Refine, RejectsBadLabelsAndOptions) {
+  const auto m = square_grid(4, 1.0);
+  IntVector labels = IntVector::Zero(m.F.rows());
+  RefineOptions options;
+  EXPECT_THROW(refine(m.V, m.F, IntVector::Zero(3), options), std::invalid_argument);
+  labels(2) = -5;
+  EXPECT_THROW(refine(m.V, m.F, labels, options), std::invalid_argument);
+  labels(2) = 0;
+  options.flow.band_rings = 1;
+  EXPECT_THROW(refine(m.V, m.F, labels, options), std::invalid_argument);
+  options = {};
+  options.criterion = Criterion::Custom;
+  options.indicator = Vector::Constant(m.V.rows(), 2.0);
+  EXPECT_THROW(refine(m.V, m.F, labels, options), std::invalid_argument);
+}

@@ -1,0 +1,134 @@
+"""The refine entry point from Python: outputs, progress and cancel, inputs untouched, clear errors."""
+import threading
+
+import numpy as np
+import pytest
+
+import _segrefine
+from meshes import grid
+
+
+def disc_problem(n=30, radius=0.3):
+    V, F = grid(n)
+    V[:, :2] -= 0.5
+    centroids = V[F].mean(axis=1)
+    labels = (np.linalg.norm(centroids[:, :2], axis=1) < radius).astype(np.int32)
+    return V, F, labels
+
+
+def test_outputs_have_documented_shapes_and_lie_on_faces():
+    V, F, labels = disc_problem()
+    out = _segrefine.refine(V, F, labels, criterion="constriction", max_steps=40)
+    assert out["face_labels"].shape == (len(F),) and out["face_labels"].dtype == np.int32
+    assert out["vertex_labels"].shape == (len(V),)
+    assert set(np.unique(out["face_labels"])) <= {0, 1}
+    assert len(out["curves"]) == 1
+    curve = out["curves"][0]
+    assert curve["closed"] and curve["segments"] == (0, 1)
+    k = len(curve["points"])
+    assert curve["faces"].shape == (k,) and curve["barycentric"].shape == (k, 3)
+    # Every point is the barycentric combination of its face's corners (tolerance: rounding, 1e-12).
+    corners = V[F[curve["faces"]]]
+    np.testing.assert_allclose(np.einsum("kc,kcd->kd", curve["barycentric"], corners), curve["points"], atol=1e-12)
+    report = out["report"]
+    for key in ("steps", "converged", "reason", "seconds", "band_size", "curve_count", "curve_length",
+                "energy_before", "energy_after", "events"):
+        assert key in report
+    assert report["steps"] == 40 and report["curve_count"] == 1
+
+
+def test_inputs_are_not_modified():
+    V, F, labels = disc_problem()
+    copies = V.copy(), F.copy(), labels.copy()
+    _segrefine.refine(V, F, labels, criterion="constriction", max_steps=5)
+    for original, copy in zip((V, F, labels), copies):
+        np.testing.assert_array_equal(original, copy)
+
+
+def test_progress_reports_curves_and_cancel_raises():
+    V, F, labels = disc_problem()
+    seen = []
+
+    def progress(fraction, curves):
+        seen.append((fraction, len(curves)))
+        return len(seen) < 2
+
+    with pytest.raises(_segrefine.Cancelled):
+        _segrefine.refine(V, F, labels, criterion="constriction", max_steps=200, reinit_interval=10,
+                          progress=progress)
+    assert len(seen) == 2
+    assert 0 < seen[0][0] < seen[1][0] <= 1
+    assert seen[0][1] == 1
+
+
+def test_gil_is_released_while_refining():
+    V, F, labels = disc_problem(n=60)
+    ticks = []
+    done = threading.Event()
+
+    def ticker():
+        while not done.is_set():
+            ticks.append(1)
+            done.wait(0.001)
+
+    thread = threading.Thread(target=ticker)
+    thread.start()
+    try:
+        _segrefine.refine(V, F, labels, criterion="constriction", max_steps=300, convergence_tolerance=0)
+    finally:
+        done.set()
+        thread.join()
+    assert len(ticks) > 5
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(criterion="colour?"), "criterion must be"),
+    (dict(scheme="implicit"), "scheme must be"),
+    (dict(criterion="custom"), "needs indicator"),
+    (dict(band_rings=2), "band_rings must be at least 3"),
+    (dict(time_step=float("nan")), "time_step must be finite"),
+])
+def test_bad_options_raise_value_error(kwargs, message):
+    V, F, labels = disc_problem(n=8)
+    with pytest.raises(ValueError, match=message):
+        _segrefine.refine(V, F, labels, **kwargs)
+
+
+def test_bad_labels_raise_value_error():
+    V, F, labels = disc_problem(n=8)
+    with pytest.raises(ValueError, match=r"face_labels must have shape \(128,\)"):
+        _segrefine.refine(V, F, labels[:-1])
+    bad = labels.copy()
+    bad[3] = -4
+    with pytest.raises(ValueError, match=r"face_labels\[3\] = -4 is not a label"):
+        _segrefine.refine(V, F, bad)
+    with pytest.raises(ValueError, match="must be an integer array"):
+        _segrefine.refine(V, F, labels.astype(np.float64))
+
+
+def test_concavity_on_non_orientable_mesh_is_a_clear_error():
+    # Moebius strip: 40 x 4 grid glued with a twist.
+    ns, nt = 40, 4
+    s, t = np.meshgrid(np.arange(ns) / ns, np.arange(nt + 1) / nt)
+    angle = 2 * np.pi * s
+    w = t - 0.5
+    V = np.column_stack([((1 + 0.3 * w * np.cos(angle / 2)) * np.cos(angle)).ravel(),
+                         ((1 + 0.3 * w * np.cos(angle / 2)) * np.sin(angle)).ravel(),
+                         (0.3 * w * np.sin(angle / 2)).ravel()])
+
+    def vid(i, j):
+        if i == ns:
+            i, j = 0, nt - j
+        return j * ns + i
+
+    F = []
+    for j in range(nt):
+        for i in range(ns):
+            a, b, c, d = vid(i, j), vid(i + 1, j), vid(i, j + 1), vid(i + 1, j + 1)
+            F += [[a, b, d], [a, d, c]]
+    F = np.array(F, dtype=np.int32)
+    labels = (np.arange(len(F)) < len(F) // 2).astype(np.int32)
+    with pytest.raises(ValueError, match="non-orientable"):
+        _segrefine.refine(V, F, labels)
+    out = _segrefine.refine(V, F, labels, criterion="constriction", max_steps=10)
+    assert out["report"]["steps"] == 10
