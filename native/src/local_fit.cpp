@@ -36,30 +36,38 @@ struct Fit {
   Eigen::MatrixXd phi;  // coefficients (d by #support) = pseudo-inverse of the design matrix
 };
 
-// Least-squares fit operator of Eq. 7 (linear: d = 3) or Eq. 8 (quadratic: d = 6), rows in the paper's order.
+// Least-squares fit operator of Eq. 7 (linear: D = 3) or Eq. 8 (quadratic: D = 6), rows in the paper's order.
 // u, v are scaled by the support radius before solving, which makes the condition number scale-free.
-Fit fit_operator(const Eigen::VectorXd& u, const Eigen::VectorXd& v, bool quadratic, double max_condition) {
+// A = Q R (Householder): the condition number of A is that of the D x D factor R (from the eigenvalues of R^T R, a
+// fixed-size solve), and pinv(A) = R^-1 Q^T. Several times faster than an SVD of A, the bulk of the build time.
+template <int D>
+Fit fit_operator(const Eigen::VectorXd& u, const Eigen::VectorXd& v, double max_condition) {
   const int n = static_cast<int>(u.size());
-  const int d = quadratic ? 6 : 3;
   Fit fit;
-  if (n < d) return fit;
+  if (n < D) return fit;
   const double radius = std::max(std::sqrt((u.array().square() + v.array().square()).maxCoeff()), 1e-300);
   const Eigen::ArrayXd su = u.array() / radius, sv = v.array() / radius;
-  Eigen::MatrixXd A(n, d);
-  Eigen::VectorXd column_scale(d);
-  if (quadratic) {
+  Eigen::Matrix<double, Eigen::Dynamic, D> A(n, D);
+  Eigen::Matrix<double, D, 1> column_scale;
+  if constexpr (D == 6) {
     A << su * su, su * sv, sv * sv, su, sv, Eigen::VectorXd::Ones(n);
     column_scale << 1 / (radius * radius), 1 / (radius * radius), 1 / (radius * radius), 1 / radius, 1 / radius, 1;
   } else {
     A << su, sv, Eigen::VectorXd::Ones(n);
     column_scale << 1 / radius, 1 / radius, 1;
   }
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  const auto& s = svd.singularValues();
-  fit.condition = s(d - 1) > 0 ? s(0) / s(d - 1) : INFINITY;
+  const Eigen::HouseholderQR<Eigen::Matrix<double, Eigen::Dynamic, D>> qr(A);
+  const Eigen::Matrix<double, D, D> R = qr.matrixQR().template topRows<D>().template triangularView<Eigen::Upper>();
+  const Eigen::Matrix<double, D, 1> eigenvalues =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, D, D>>(R.transpose() * R, Eigen::EigenvaluesOnly)
+          .eigenvalues();
+  fit.condition = eigenvalues(0) > 0 ? std::sqrt(eigenvalues(D - 1) / eigenvalues(0)) : INFINITY;
   if (!(fit.condition <= max_condition)) return fit;
-  // phi = diag(column_scale) * V * S^-1 * U^T
-  fit.phi = column_scale.asDiagonal() * svd.matrixV() * s.cwiseInverse().asDiagonal() * svd.matrixU().transpose();
+  // phi = diag(column_scale) R^-1 Q_thin^T, computed as its transpose Q [R^-T diag(column_scale); 0].
+  Eigen::MatrixXd padded = Eigen::MatrixXd::Zero(n, D);
+  padded.topRows<D>() = R.transpose().template triangularView<Eigen::Lower>().solve(
+      Eigen::Matrix<double, D, D>(column_scale.asDiagonal()));
+  fit.phi = (qr.householderQ() * padded).transpose();
   fit.ok = true;
   return fit;
 }
@@ -112,8 +120,8 @@ std::vector<Vec3> vertex_normals(const Vertices& V, const Faces& F, const MeshTo
   return normals;
 }
 
-std::vector<LocalFit> local_fits(const Vertices& V, const MeshTopology& topology,
-                                 const std::vector<Vec3>& normals, const FitOptions& options) {
+std::vector<LocalFit> local_fits(const Vertices& V, const MeshTopology& topology, const std::vector<Vec3>& normals,
+                                 const FitOptions& options) {
   std::vector<LocalFit> fits(topology.num_vertices);
   for (int v = 0; v < topology.num_vertices; ++v) {
     LocalFit& lf = fits[v];
@@ -123,7 +131,7 @@ std::vector<LocalFit> local_fits(const Vertices& V, const MeshTopology& topology
 
     std::vector<int> one_ring = {v};
     one_ring.insert(one_ring.end(), topology.vertex_neighbors[v].begin(), topology.vertex_neighbors[v].end());
-    const std::vector<int> ring2 = two_ring(topology, v);
+    std::vector<int> ring2;  // built only when the 1-ring quadratic fit fails
     struct Candidate {
       const std::vector<int>* support;
       bool quadratic;
@@ -136,6 +144,7 @@ std::vector<LocalFit> local_fits(const Vertices& V, const MeshTopology& topology
     Fit fit;
     Eigen::VectorXd height;
     for (const auto& c : candidates) {
+      if (c.support == &ring2 && ring2.empty()) ring2 = two_ring(topology, v);
       const int n = static_cast<int>(c.support->size());
       Eigen::VectorXd u(n), w(n);
       height.resize(n);
@@ -145,7 +154,7 @@ std::vector<LocalFit> local_fits(const Vertices& V, const MeshTopology& topology
         w(i) = d.dot(lf.t2);
         height(i) = d.dot(lf.normal);
       }
-      fit = fit_operator(u, w, c.quadratic, options.max_condition);
+      fit = c.quadratic ? fit_operator<6>(u, w, options.max_condition) : fit_operator<3>(u, w, options.max_condition);
       lf.condition = fit.condition;
       if (fit.ok) {
         lf.support = *c.support;

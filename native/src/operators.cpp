@@ -1,6 +1,8 @@
 #include "segrefine/operators.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <numeric>
 
 namespace segrefine {
 namespace {
@@ -14,33 +16,47 @@ Eigen::Matrix3d rotation_between(const Vec3& a, const Vec3& b) {
   return Eigen::Matrix3d::Identity() + K + K * K / (1 + c);
 }
 
+// Positions of `support` in increasing vertex order: rows are filled in CSR order directly (no triplets, no
+// transposed copy), which halves the assembly's peak memory.
+std::vector<int> column_order(const std::vector<int>& support) {
+  std::vector<int> order(support.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return support[a] < support[b]; });
+  return order;
+}
+
+size_t total_support(const std::vector<LocalFit>& fits) {
+  size_t count = 0;
+  for (const auto& fit : fits) count += fit.support.size();
+  return count;
+}
+
 }  // namespace
 
 SparseMatrix gradient_operator(const std::vector<LocalFit>& fits) {
   const int n = static_cast<int>(fits.size());
-  std::vector<Eigen::Triplet<double>> triplets;
-  size_t count = 0;
-  for (const auto& fit : fits) count += 3 * fit.support.size();
-  triplets.reserve(count);
+  SparseMatrix G(3 * n, n);
+  G.reserve(static_cast<Eigen::Index>(3 * total_support(fits)));
   for (int v = 0; v < n; ++v) {
     const auto& fit = fits[v];
-    for (size_t j = 0; j < fit.support.size(); ++j)
-      for (int c = 0; c < 3; ++c) triplets.emplace_back(3 * v + c, fit.support[j], fit.gradient(c, j));
+    const std::vector<int> order = column_order(fit.support);
+    for (int c = 0; c < 3; ++c) {
+      G.startVec(3 * v + c);
+      for (int j : order) G.insertBack(3 * v + c, fit.support[j]) = fit.gradient(c, j);
+    }
   }
-  SparseMatrix G(3 * n, n);
-  G.setFromTriplets(triplets.begin(), triplets.end());
+  G.finalize();
   return G;
 }
 
 SparseMatrix divergence_operator(const std::vector<LocalFit>& fits, const std::vector<Vec3>& normals) {
   const int n = static_cast<int>(fits.size());
-  std::vector<Eigen::Triplet<double>> triplets;
-  size_t count = 0;
-  for (const auto& fit : fits) count += 3 * fit.support.size();
-  triplets.reserve(count);
+  SparseMatrix D(n, 3 * n);
+  D.reserve(static_cast<Eigen::Index>(3 * total_support(fits)));
   for (int v = 0; v < n; ++v) {
     const auto& fit = fits[v];
-    for (size_t j = 0; j < fit.support.size(); ++j) {
+    D.startVec(v);
+    for (int j : column_order(fit.support)) {
       const int w = fit.support[j];
       const Vec3 nw = normals[w].dot(fit.normal) >= 0 ? normals[w] : Vec3(-normals[w]);
       const Eigen::Matrix3d R = rotation_between(nw, fit.normal);
@@ -48,14 +64,12 @@ SparseMatrix divergence_operator(const std::vector<LocalFit>& fits, const std::v
       // d/du of the u-component plus d/dv of the v-component of the rotated field (Eq. 9-10).
       const Eigen::RowVector3d coeff =
           column.dot(fit.t1) * fit.t1.transpose() * R + column.dot(fit.t2) * fit.t2.transpose() * R;
-      for (int c = 0; c < 3; ++c) triplets.emplace_back(v, 3 * w + c, coeff(c));
+      for (int c = 0; c < 3; ++c) D.insertBack(v, 3 * w + c) = coeff(c);
     }
   }
-  SparseMatrix D(n, 3 * n);
-  D.setFromTriplets(triplets.begin(), triplets.end());
+  D.finalize();
   return D;
 }
-
 DifferentialOperators build_operators(const Vertices& V, const Faces& F, const FitOptions& options) {
   DifferentialOperators ops;
   ops.topology = build_topology(V, F);

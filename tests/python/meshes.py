@@ -1,0 +1,126 @@
+"""Small numpy mesh generators shared by the Python tests and the benchmarks (V float64 (n,3), F int32 (m,3))."""
+import numpy as np
+
+
+def grid(nx, ny=None, rng=None):
+    """Regular grid on [0,1]^2 (z = 0). Every quad is split along the same diagonal (interior valence 6) or, with
+    an rng, along a random one (valences 4 to 8, exercising the 2-ring fallback)."""
+    ny = nx if ny is None else ny
+    x, y = np.meshgrid(np.linspace(0, 1, nx + 1), np.linspace(0, 1, ny + 1))
+    V = np.column_stack([x.ravel(), y.ravel(), np.zeros(x.size)])
+    j, i = np.mgrid[0:ny, 0:nx]
+    a = (j * (nx + 1) + i).ravel()
+    b, c = a + 1, a + nx + 1
+    d = c + 1
+    flip = np.zeros(a.size, bool) if rng is None else rng.random(a.size) < 0.5
+    first = np.where(flip[:, None], np.column_stack([a, b, c]), np.column_stack([a, b, d]))
+    second = np.where(flip[:, None], np.column_stack([b, d, c]), np.column_stack([a, d, c]))
+    return V, np.vstack([first, second]).astype(np.int32)
+
+
+def irregular_grid(n, rng, jitter=0.3, warp=1.5):
+    """Unstructured, non-uniform triangulation of [0,1]^2: random diagonals, interior vertices jittered by up to
+    `jitter` of the spacing, then coordinates warped by t -> t^warp (spacing shrinks towards x = 0 and y = 0).
+    Jittering before the monotone warp cannot fold a triangle; boundary vertices stay on the square's edges."""
+    V, F = grid(n, rng=rng)
+    interior = np.all((V[:, :2] > 0) & (V[:, :2] < 1), axis=1)
+    V[interior, :2] += jitter / n * rng.uniform(-1, 1, (interior.sum(), 2))
+    V[:, :2] **= warp
+    return V, F
+
+
+def icosphere(level, radius=1.0):
+    """Icosphere with outward winding (positive signed volume)."""
+    t = (1 + 5 ** 0.5) / 2
+    V = [np.array(p, float) for p in [(-1, t, 0), (1, t, 0), (-1, -t, 0), (1, -t, 0), (0, -1, t), (0, 1, t),
+                                      (0, -1, -t), (0, 1, -t), (t, 0, -1), (t, 0, 1), (-t, 0, -1), (-t, 0, 1)]]
+    V = [p / np.linalg.norm(p) for p in V]
+    F = np.array([[0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11], [1, 5, 9], [5, 11, 4], [11, 10, 2],
+                  [10, 7, 6], [7, 1, 8], [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8], [3, 8, 9], [4, 9, 5],
+                  [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1]])
+    V = np.array(V)
+    for _ in range(level):
+        edges = np.sort(np.vstack([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
+        unique, inverse = np.unique(edges, axis=0, return_inverse=True)
+        inverse = inverse.ravel()
+        mid = V[unique[:, 0]] + V[unique[:, 1]]
+        V = np.vstack([V, mid / np.linalg.norm(mid, axis=1, keepdims=True)])
+        m = len(F)
+        ab, bc, ca = (len(V) - len(unique) + inverse[k * m:(k + 1) * m] for k in range(3))
+        F = np.vstack([np.column_stack([F[:, 0], ab, ca]), np.column_stack([F[:, 1], bc, ab]),
+                       np.column_stack([F[:, 2], ca, bc]), np.column_stack([ab, bc, ca])])
+    return radius * V, F.astype(np.int32)
+
+
+def mean_edge_length(V, F):
+    edges = np.unique(np.sort(np.vstack([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1), axis=0)
+    return float(np.linalg.norm(V[edges[:, 0]] - V[edges[:, 1]], axis=1).mean())
+
+
+def p1_vertex_gradient(V, F, f):
+    """Baseline (the paper's DEC comparison): the per-face P1 gradient, averaged to vertices weighted by face area.
+    Returns (n, 3)."""
+    a, b, c = V[F[:, 0]], V[F[:, 1]], V[F[:, 2]]
+    normal2 = np.cross(b - a, c - a)  # twice the area times the unit normal
+    area2 = np.linalg.norm(normal2, axis=1)
+    unit = normal2 / area2[:, None]
+    # grad = sum_i f_i (n x e_i) / (2A), e_i the edge opposite vertex i, counter-clockwise about n.
+    g = (f[F[:, 0], None] * np.cross(unit, c - b) + f[F[:, 1], None] * np.cross(unit, a - c)
+         + f[F[:, 2], None] * np.cross(unit, b - a)) / area2[:, None]
+    out = np.zeros((len(V), 3))
+    weight = np.zeros(len(V))
+    for k in range(3):
+        np.add.at(out, F[:, k], area2[:, None] * g)
+        np.add.at(weight, F[:, k], area2)
+    return out / weight[:, None]
+
+
+def apply_gradient(G, f):
+    """(n, 3) gradient from the module's (3n x n) operator (rows x0, y0, z0, x1, ...)."""
+    return (G @ f).reshape(-1, 3)
+
+
+def convergence_order(h, err):
+    """Least-squares slope of log(err) against log(h)."""
+    return float(np.polyfit(np.log(h), np.log(err), 1)[0])
+
+
+# The paper's Section 5.3 test surfaces (graphs z = s(x, y) over [0,1]^2, from Xu 2004) with f = xy.
+SURFACES = {
+    "sphere_cap": (lambda x, y: np.sqrt(1 - (x - .5) ** 2 - (y - .5) ** 2),
+                   lambda x, y: (-(x - .5) / np.sqrt(1 - (x - .5) ** 2 - (y - .5) ** 2),
+                                 -(y - .5) / np.sqrt(1 - (x - .5) ** 2 - (y - .5) ** 2))),
+    "tanh": (lambda x, y: np.tanh(9 * y - 9 * x),
+             lambda x, y: (-9 / np.cosh(9 * y - 9 * x) ** 2, 9 / np.cosh(9 * y - 9 * x) ** 2)),
+}
+
+
+def lift(V, surface):
+    V = V.copy()
+    V[:, 2] = SURFACES[surface][0](V[:, 0], V[:, 1])
+    return V
+
+
+def exact_gradient_xy(V, surface):
+    """Exact surface gradient of f = xy on the graph z = s(x, y): the tangential projection of the ambient gradient
+    (y, x, 0) of the extension f(x, y, z) = xy, with the graph's normal (-s_x, -s_y, 1) / |.|. This equals
+    g^{ij} f_j chi_i with E = 1 + s_x^2, F = s_x s_y, G = 1 + s_y^2."""
+    x, y = V[:, 0], V[:, 1]
+    sx, sy = SURFACES[surface][1](x, y)
+    n = np.column_stack([-sx, -sy, np.ones_like(x)])
+    n /= np.linalg.norm(n, axis=1, keepdims=True)
+    ambient = np.column_stack([y, x, np.zeros_like(x)])
+    return ambient - np.sum(ambient * n, axis=1, keepdims=True) * n
+
+
+def gradient_study_level(gradient_operator, surface, kind, n):
+    """One level of the Section 5.3 study, f = xy on `surface` over an n x n "regular" or "irregular" mesh:
+    (mean edge length, |ours - exact| and |P1 - exact| per vertex, mask of interior vertices)."""
+    V, F = grid(n) if kind == "regular" else irregular_grid(n, np.random.default_rng(n))
+    V = lift(V, surface)
+    f = V[:, 0] * V[:, 1]
+    exact = exact_gradient_xy(V, surface)
+    ours = np.linalg.norm(apply_gradient(gradient_operator(V, F), f) - exact, axis=1)
+    baseline = np.linalg.norm(p1_vertex_gradient(V, F, f) - exact, axis=1)
+    interior = np.all((V[:, :2] > 0) & (V[:, :2] < 1), axis=1)
+    return mean_edge_length(V, F), ours, baseline, interior
