@@ -232,6 +232,10 @@ def refine_mesh(mesh, polygon_labels, options=None, vertex_colours=None, corner_
     refine = native.require("refine")
     # Options at their defaults are left out, so that a core without an optional feature still runs the rest.
     kwargs = {name: value for name, value in options.items() if value != OPTION_SPECS[name][1]}
+    for name in kwargs:
+        if not accepts(refine, name):
+            raise ValueError("this build of the core has no option %s yet; leave it at %r"
+                             % (name, OPTION_SPECS[name][1]))
     if options["criterion"] == "colour":
         if not accepts(refine, "vertex_colours"):
             raise ValueError("this build of the core has no colour criterion yet (refine() takes no colours)")

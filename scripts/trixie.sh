@@ -56,6 +56,7 @@ bind /dev
 bind /dev/pts
 bind /sys
 cp -L /etc/resolv.conf "$root/etc/resolv.conf" 2>/dev/null || true
+[ -e "$root/etc/mtab" ] || ln -s /proc/self/mounts "$root/etc/mtab"
 
 in_chroot() { chroot "$root" /usr/bin/env -i HOME=/root PATH=/usr/sbin:/usr/bin:/sbin:/bin LANG=C.UTF-8 "$@"; }
 
@@ -74,6 +75,8 @@ fi
 # Copy the working tree (tracked and untracked, not ignored: no host build dirs) into the chroot.
 log "copying the source into $root/src/segrefine"
 mkdir -p "$root/src/segrefine"
+# Mirror it: drop what an earlier copy left (renamed or deleted files), keep the build dir for incremental builds.
+find "$root/src/segrefine" -mindepth 1 -maxdepth 1 ! -name build ! -name dist -exec rm -rf {} +
 git ls-files -z -co --exclude-standard | tar -C "$source_dir" --null -T - -cf - | tar -C "$root/src/segrefine" -xf -
 
 in_chroot bash -c 'blender -b --factory-startup -noaudio --python-expr "import sys; print(\"trixie: Python\", sys.version.split()[0])" 2>/dev/null | grep -E "^(Blender|trixie)"' || true

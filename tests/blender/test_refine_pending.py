@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""The colour criterion through the add-on with the compiled core: needs refine() with vertex_colours /
-corner_colours (issue 4)."""
+"""Add-on features that wait for the compiled core: the colour criterion (refine() with vertex_colours /
+corner_colours, issue 4) and keep_segments. They pass once refine() takes those keywords."""
 import bpy
 import numpy as np
 from test_refine_native import sphere  # noqa: F401  (fixture)
@@ -15,4 +15,13 @@ def test_colour_criterion_with_point_colours(addon, sphere):
     mesh.color_attributes.new("paint", 'BYTE_COLOR', 'POINT').data.foreach_set("color", colours.ravel())
     settings = bpy.context.scene.segrefine
     settings.criterion, settings.colour_source, settings.colour_attribute = 'COLOUR', 'ATTRIBUTE', "paint"
+    assert bpy.ops.segrefine.refine() == {'FINISHED'}
+
+
+def test_every_panel_option_reaches_the_core(addon, sphere):
+    settings = bpy.context.scene.segrefine
+    settings.scheme, settings.band_rings, settings.reinit_interval, settings.max_steps = 'EXPLICIT', 5, 10, 30
+    settings.gamma, settings.balloon, settings.keep_segments = 2.0, 0.1, True
+    assert bpy.ops.segrefine.refine() == {'FINISHED'}
+    settings.criterion = 'CONSTRICTION'
     assert bpy.ops.segrefine.refine() == {'FINISHED'}
