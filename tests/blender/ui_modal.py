@@ -84,7 +84,17 @@ def steps():
     small = make_object("Small", 3)
     small.location.x = 3.0
     make_active(big)
-    settings.max_steps = 100000  # long enough to watch and cancel
+    settings.max_steps, settings.reinit_interval = 5000, 5
+    # The core may converge in well under a second: slow its progress callbacks (in the worker thread, GIL released)
+    # so that there is time to watch the progress and press Esc.
+    original_run = operators.Job.run
+
+    def slow_run(job, progress=None):
+        def slowed(fraction, curves):
+            time.sleep(0.25)
+            return progress(fraction, curves)
+        return original_run(job, slowed if progress else None)
+    operators.Job.run = slow_run
     area.spaces.active.show_region_ui = True
     window.event_simulate(type='ESC', value='PRESS')  # closes the splash screen
     window.event_simulate(type='ESC', value='RELEASE')
@@ -123,6 +133,8 @@ def steps():
     if snapshot() != before:
         fail("the cancelled run changed the scene")
     log("Esc cancelled after %.2f s; the scene is unchanged" % (time.monotonic() - start))
+
+    operators.Job.run = original_run
 
     # 2. A short run finishes, creates outputs, and ed.undo removes them.
     settings.max_steps = 200
