@@ -146,7 +146,7 @@ void bind_refine(py::module_& m) {
         return out;
       },
       py::arg("V"), py::arg("F"), py::arg("face_labels"), py::kw_only(), py::arg("criterion") = "concavity",
-      py::arg("scheme") = "semi_implicit", py::arg("band_rings") = 7, py::arg("reinit_interval") = 20,
+      py::arg("scheme") = "explicit", py::arg("band_rings") = 7, py::arg("reinit_interval") = 20,
       py::arg("max_steps") = 1000, py::arg("gamma") = 0.0, py::arg("balloon") = 0.0, py::arg("time_step") = 0.0,
       py::arg("convergence_tolerance") = 0.02, py::arg("single_level_set") = false, py::arg("indicator") = py::none(),
       py::arg("progress") = py::none(),

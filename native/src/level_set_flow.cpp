@@ -1,8 +1,11 @@
 #include "segrefine/level_set_flow.h"
 
+#include <Eigen/Geometry>
+
 #include "segrefine/bicgstab.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -30,20 +33,17 @@ LevelSetFlow::LevelSetFlow(const Vertices& V, const Faces& F, const Differential
   if (g.size() != n) throw std::invalid_argument("indicator g must have one value per vertex");
   if (balloon_phase_.empty()) balloon_phase_.assign(num_phases, 1);
 
-  std::vector<double> lengths(ops.topology.edges.rows());
   double max_edge = 0;
   for (Eigen::Index e = 0; e < ops.topology.edges.rows(); ++e) {
-    lengths[e] = (V.row(ops.topology.edges(e, 0)) - V.row(ops.topology.edges(e, 1))).norm();
-    mean_edge_ += lengths[e];
-    max_edge = std::max(max_edge, lengths[e]);
+    const double length = (V.row(ops.topology.edges(e, 0)) - V.row(ops.topology.edges(e, 1))).norm();
+    mean_edge_ += length;
+    max_edge = std::max(max_edge, length);
   }
-  mean_edge_ /= static_cast<double>(lengths.size());
-  const size_t tenth = lengths.size() / 10;
-  std::nth_element(lengths.begin(), lengths.begin() + tenth, lengths.end());
-  small_edge_ = lengths[tenth];
+  mean_edge_ /= static_cast<double>(ops.topology.edges.rows());
   reach_ = (options.band_rings + 3) * max_edge;
 
   local_index_.assign(n, -1);
+  face_index_.assign(ops.topology.num_faces, -1);
   active_.assign(n, 0);
   band_slot_.assign(n, -1);
   phi_scratch_ = Vector::Zero(n);
@@ -53,14 +53,33 @@ LevelSetFlow::LevelSetFlow(const Vertices& V, const Faces& F, const Differential
 }
 
 double LevelSetFlow::automatic_time_step() const {
-  if (options_.scheme == Scheme::SemiImplicit) return options_.semi_implicit_scale * mean_edge_ * mean_edge_;
+  if (options_.scheme == Scheme::SemiImplicit) return options_.semi_implicit_scale * stability_bound();
   // The paper's rule needs the total curve length: about one mean edge per crossed face, each face counted by the
   // two phases it separates.
   double crossed = 0;
   for (const auto& band : bands_)
     for (size_t i = 0; i < band.vertices.size() && band.depth[i] == 0; ++i) crossed += 1;
   const double length = 0.5 * crossed * mean_edge_;
-  return std::min(length * length / 100, options_.explicit_stability * small_edge_ * small_edge_);
+  return std::min(length * length / 100, options_.explicit_stability * stability_bound());
+}
+
+// 2 / (Gershgorin bound on the largest eigenvalue of the P1 Laplacian M^-1 K): the explicit curvature-flow step
+// that is stable with g <= 1 and |grad phi| ~ 1. Slivers, not the mean edge, decide it.
+double LevelSetFlow::stability_bound() const {
+  const int n = ops_.topology.num_vertices;
+  Vector row_sum = Vector::Zero(n), lumped = Vector::Zero(n);
+  for (Eigen::Index f = 0; f < F_.rows(); ++f) {
+    const Vec3 p[3] = {V_.row(F_(f, 0)), V_.row(F_(f, 1)), V_.row(F_(f, 2))};
+    const Vec3 normal = (p[1] - p[0]).cross(p[2] - p[0]);
+    const double area = 0.5 * normal.norm();
+    Vec3 basis[3];
+    for (int c = 0; c < 3; ++c) basis[c] = (normal / (2 * area)).cross(p[(c + 2) % 3] - p[(c + 1) % 3]) / (2 * area);
+    for (int a = 0; a < 3; ++a) {
+      lumped(F_(f, a)) += area / 3;
+      for (int b = 0; b < 3; ++b) row_sum(F_(f, a)) += area * std::abs(basis[a].dot(basis[b]));
+    }
+  }
+  return 2 / row_sum.cwiseQuotient(lumped).maxCoeff();
 }
 
 double LevelSetFlow::phi(int v, int phase) const {
@@ -169,25 +188,78 @@ void LevelSetFlow::build_band(Band& band, const std::vector<int>& seeds) {
   band.updated_rows = static_cast<int>(std::upper_bound(band.depth.begin(), band.depth.end(), rings - 2) -
                                        band.depth.begin());
 
+  // The paper's W_grad rows give |grad phi| at the updated vertices (and, in Paper mode, the flux points too).
+  const bool paper = options_.divergence == Divergence::Paper;
+  const int gradient_rows = paper ? band.gradient_rows : band.updated_rows;
   std::vector<Eigen::Triplet<double>> triplets;
-  for (int i = 0; i < band.gradient_rows; ++i)
+  for (int i = 0; i < gradient_rows; ++i)
     for (int c = 0; c < 3; ++c)
       for (SparseMatrix::InnerIterator it(ops_.gradient, 3 * band.vertices[i] + c); it; ++it) {
         const int j = local_index_[it.col()];
         if (j < 0) throw std::logic_error("fit support reaches outside the narrow band");
         triplets.emplace_back(3 * i + c, j, it.value());
       }
-  band.G.resize(3 * band.gradient_rows, static_cast<Eigen::Index>(band.vertices.size()));
+  band.G.resize(3 * gradient_rows, static_cast<Eigen::Index>(band.vertices.size()));
   band.G.setFromTriplets(triplets.begin(), triplets.end());
   triplets.clear();
-  for (int i = 0; i < band.updated_rows; ++i)
-    for (SparseMatrix::InnerIterator it(ops_.divergence, band.vertices[i]); it; ++it) {
-      const int j = local_index_[it.col() / 3];
-      if (j < 0 || j >= band.gradient_rows) throw std::logic_error("fit support reaches outside the narrow band");
-      triplets.emplace_back(i, 3 * j + it.col() % 3, it.value());
+  if (paper) {
+    // Flux g grad phi / |grad phi| at the gradient rows, then W_div (Eq. 10) at the updated rows.
+    for (int i = 0; i < band.updated_rows; ++i)
+      for (SparseMatrix::InnerIterator it(ops_.divergence, band.vertices[i]); it; ++it) {
+        const int j = local_index_[it.col() / 3];
+        if (j < 0 || j >= band.gradient_rows) throw std::logic_error("fit support reaches outside the narrow band");
+        triplets.emplace_back(i, 3 * j + it.col() % 3, it.value());
+      }
+    band.divergence.resize(band.updated_rows, 3 * band.gradient_rows);
+    band.divergence.setFromTriplets(triplets.begin(), triplets.end());
+    band.flux_g.resize(band.gradient_rows);
+    for (int i = 0; i < band.gradient_rows; ++i) band.flux_g(i) = g_(band.vertices[i]);
+  } else {
+    // Weak (P1 finite element) divergence: (L phi)_i = -1/M_i sum_f A_f w_f grad B_i . grad phi_f over the faces
+    // around i, with lumped areas M_i. L = -M^-1 P^T diag(A w) P is negative semi-definite in the M inner product
+    // for any weights w >= 0, so the flow cannot grow modes, and mesh boundaries get the natural condition.
+    std::vector<int> faces;
+    for (int i = 0; i < band.updated_rows; ++i)
+      for (int f : t.vertex_faces[band.vertices[i]])
+        if (face_index_[f] < 0) {
+          face_index_[f] = static_cast<int>(faces.size());
+          faces.push_back(f);
+        }
+    std::vector<Eigen::Triplet<double>> flux;
+    band.flux_g.resize(static_cast<Eigen::Index>(faces.size()));
+    std::vector<std::array<Vec3, 3>> basis(faces.size());
+    std::vector<double> area(faces.size());
+    for (size_t k = 0; k < faces.size(); ++k) {
+      const int f = faces[k];
+      const Vec3 p[3] = {V_.row(F_(f, 0)), V_.row(F_(f, 1)), V_.row(F_(f, 2))};
+      const Vec3 normal = (p[1] - p[0]).cross(p[2] - p[0]);
+      area[k] = 0.5 * normal.norm();
+      const Vec3 unit = normal / (2 * area[k]);
+      band.flux_g(k) = 0;
+      for (int c = 0; c < 3; ++c) {
+        basis[k][c] = unit.cross(p[(c + 2) % 3] - p[(c + 1) % 3]) / (2 * area[k]);  // grad of the hat function
+        band.flux_g(k) += g_(F_(f, c)) / 3;
+        const int j = local_index_[F_(f, c)];
+        if (j < 0) throw std::logic_error("a face of the narrow band reaches outside it");
+        for (int x = 0; x < 3; ++x) flux.emplace_back(3 * static_cast<int>(k) + x, j, basis[k][c](x));
+      }
     }
-  band.D.resize(band.updated_rows, 3 * band.gradient_rows);
-  band.D.setFromTriplets(triplets.begin(), triplets.end());
+    band.flux.resize(3 * static_cast<Eigen::Index>(faces.size()), static_cast<Eigen::Index>(band.vertices.size()));
+    band.flux.setFromTriplets(flux.begin(), flux.end());
+    for (int i = 0; i < band.updated_rows; ++i) {
+      const int v = band.vertices[i];
+      double lumped = 0;
+      for (int f : t.vertex_faces[v]) lumped += area[face_index_[f]] / 3;
+      for (int f : t.vertex_faces[v]) {
+        const int k = face_index_[f];
+        const int c = F_(f, 0) == v ? 0 : (F_(f, 1) == v ? 1 : 2);
+        for (int x = 0; x < 3; ++x) triplets.emplace_back(i, 3 * k + x, -area[k] * basis[k][c](x) / lumped);
+      }
+    }
+    band.divergence.resize(band.updated_rows, 3 * static_cast<Eigen::Index>(faces.size()));
+    band.divergence.setFromTriplets(triplets.begin(), triplets.end());
+    for (int f : faces) face_index_[f] = -1;
+  }
   for (int v : band.vertices) local_index_[v] = -1;
 }
 
@@ -216,65 +288,98 @@ void LevelSetFlow::index_bands() {
   }
 }
 
-// Eq. 4 (+ the balloon of Section 7.1): phi_t = |grad phi| div(g grad phi / |grad phi|) - nu g |grad phi|.
 void LevelSetFlow::evolve(Band& band) {
-  const int rows = band.gradient_rows, updated = band.updated_rows;
+  if (advance(band, dt_)) return;
+  // A semi-implicit solve that stalls (stiff rows, e.g. near the mesh boundary) is retried as 2, 4, 8 substeps.
+  const Vector start = band.phi;
+  for (int substeps = 2; substeps <= 8; substeps *= 2) {
+    bool ok = true;
+    for (int k = 0; k < substeps && ok; ++k) {
+      ok = advance(band, dt_ / substeps);
+      if (ok) band.phi.head(band.updated_rows) = update_;
+    }
+    ++solver_retries_;
+    const Vector result = update_;
+    band.phi = start;
+    if (ok) {
+      update_ = result;
+      return;
+    }
+  }
+  throw std::runtime_error("semi-implicit step: BiCGSTAB did not converge even with 8 substeps; try the explicit "
+                           "scheme");
+}
+
+// Eq. 4 (+ the balloon of Section 7.1): phi_t = |grad phi| div(g grad phi / |grad phi|) - nu g |grad phi|, one step
+// of length dt from band.phi into update_. False when the semi-implicit solve did not converge.
+bool LevelSetFlow::advance(const Band& band, double dt) {
+  const bool paper = options_.divergence == Divergence::Paper;
+  const SparseMatrix& flux_op = paper ? band.G : band.flux;
+  const int updated = band.updated_rows;
+  const auto points = band.flux_g.size();
   const double eps2 = options_.epsilon * options_.epsilon;
   const double nu = balloon_phase_[band.phase] ? options_.balloon : 0.0;
-  // Data flow: phi -> grad (3 x rows) -> norm, weight = g / norm -> [explicit] div of weighted field -> update.
-  const Vector grad = band.G * band.phi;
-  Vector norm(rows), weight(3 * rows);
-  for (int i = 0; i < rows; ++i) {
-    norm(i) = std::sqrt(grad.segment<3>(3 * i).squaredNorm() + eps2);
-    weight.segment<3>(3 * i).setConstant(g_(band.vertices[i]) / norm(i));
+  // Data flow: phi -> gradient at the flux points -> weight = g / |grad| -> divergence of the weighted gradient,
+  // times |grad phi| at the updated vertices (Eq. 4).
+  const Vector grad = flux_op * band.phi;
+  Vector weight(3 * points);
+  Vector norm(updated);
+  for (Eigen::Index p = 0; p < points; ++p) {
+    const double length = std::sqrt(grad.segment<3>(3 * p).squaredNorm() + eps2);
+    weight.segment<3>(3 * p).setConstant(band.flux_g(p) / length);
+    if (paper && p < updated) norm(p) = length;
+  }
+  if (!paper) {
+    const Vector vertex_grad = band.G * band.phi;
+    for (int i = 0; i < updated; ++i) norm(i) = std::sqrt(vertex_grad.segment<3>(3 * i).squaredNorm() + eps2);
   }
   update_.resize(updated);
   if (options_.scheme == Scheme::Explicit) {
-    const Vector div = band.D * weight.cwiseProduct(grad);
+    const Vector div = band.divergence * weight.cwiseProduct(grad);
     for (int i = 0; i < updated; ++i)
-      update_(i) = band.phi(i) + dt_ * norm(i) * (div(i) - nu * g_(band.vertices[i]));
-  } else {
-    // Linearised around phi^n: A = diag(norm) D diag(g / norm) G, values beyond the updated rows held fixed, so
-    // (I - dt A_uu) phi_u = phi_u^n + dt A_uf phi_f - dt nu g norm. Applied matrix-free.
-    Vector full = band.phi;
-    auto apply_A = [&](const Vector& x_full, Vector& y) {
-      y = norm.head(updated).cwiseProduct(band.D * weight.cwiseProduct(band.G * x_full));
-    };
-    full.head(updated).setZero();
-    Vector rhs;
-    apply_A(full, rhs);
-    rhs *= dt_;
-    for (int i = 0; i < updated; ++i) rhs(i) += band.phi(i) - dt_ * nu * g_(band.vertices[i]) * norm(i);
-    full.tail(full.size() - updated).setZero();
-    auto apply_M = [&](const Vector& x, Vector& y) {
-      full.head(updated) = x;
-      apply_A(full, y);
-      y = x - dt_ * y;
-    };
-    // diag(A)_ii = norm_i sum_k D(i, k) weight_k G(k, i): G's rows are sorted, so each G(k, i) is a binary search.
-    Vector inverse_diagonal(updated);
-    for (int i = 0; i < updated; ++i) {
-      double a = 0;
-      for (SparseMatrix::InnerIterator it(band.D, i); it; ++it) {
-        const int k = static_cast<int>(it.col());
-        const int* begin = band.G.innerIndexPtr() + band.G.outerIndexPtr()[k];
-        const int* end = band.G.innerIndexPtr() + band.G.outerIndexPtr()[k + 1];
-        const int* found = std::lower_bound(begin, end, i);
-        if (found != end && *found == i) a += it.value() * weight(k) * band.G.valuePtr()[found - band.G.innerIndexPtr()];
-      }
-      inverse_diagonal(i) = 1 / (1 - dt_ * norm(i) * a);
-    }
-    update_ = band.phi.head(updated);
-    const SolveReport solve = bicgstab(apply_M, inverse_diagonal, rhs, update_, 1e-8, 300);
-    last_solver_iterations_ = std::max(last_solver_iterations_, solve.iterations);
-    if (!solve.converged || !update_.allFinite())
-      throw std::runtime_error("semi-implicit step: BiCGSTAB did not converge (relative residual " +
-                               std::to_string(solve.relative_residual) + "); try the explicit scheme");
+      update_(i) = band.phi(i) + dt * norm(i) * (div(i) - nu * g_(band.vertices[i]));
+    return true;
   }
+  // Linearised around phi^n: A = diag(norm) div diag(g / |grad|) grad, values beyond the updated rows held fixed,
+  // so (I - dt A_uu) phi_u = phi_u^n + dt A_uf phi_f - dt nu g norm. Applied matrix-free.
+  Vector full = band.phi;  // values the solve holds fixed live in its tail
+  auto apply_A = [&](const Vector& x_full, Vector& y) {
+    y = norm.cwiseProduct(band.divergence * weight.cwiseProduct(flux_op * x_full));
+  };
+  full.head(updated).setZero();
+  Vector rhs;
+  apply_A(full, rhs);
+  rhs *= dt;
+  for (int i = 0; i < updated; ++i) rhs(i) += band.phi(i) - dt * nu * g_(band.vertices[i]) * norm(i);
+  full.tail(full.size() - updated).setZero();
+  auto apply_M = [&](const Vector& x, Vector& y) {
+    full.head(updated) = x;
+    apply_A(full, y);
+    y = x - dt * y;
+  };
+  // diag(A)_ii = norm_i sum_k div(i, k) weight_k grad(k, i); rows are sorted, so grad(k, i) is a binary search.
+  Vector inverse_diagonal(updated);
+  for (int i = 0; i < updated; ++i) {
+    double a = 0;
+    for (SparseMatrix::InnerIterator it(band.divergence, i); it; ++it) {
+      const int k = static_cast<int>(it.col());
+      const int* begin = flux_op.innerIndexPtr() + flux_op.outerIndexPtr()[k];
+      const int* end = flux_op.innerIndexPtr() + flux_op.outerIndexPtr()[k + 1];
+      const int* found = std::lower_bound(begin, end, i);
+      if (found != end && *found == i) a += it.value() * weight(k) * flux_op.valuePtr()[found - flux_op.innerIndexPtr()];
+    }
+    inverse_diagonal(i) = 1 / (1 - dt * norm(i) * a);
+  }
+  update_ = band.phi.head(updated);
+  const SolveReport solve = bicgstab(apply_M, inverse_diagonal, rhs, update_, 1e-6, 300);
+  last_solver_iterations_ = std::max(last_solver_iterations_, solve.iterations);
+  return solve.converged && update_.allFinite();
 }
 
 void LevelSetFlow::project() {
   const int rings = options_.band_rings;
+  const auto& neighbours = ops_.topology.vertex_neighbors;
+  changed_.clear();
   for (size_t i = 0; i < band_vertices_.size(); ++i) {
     const int begin = entry_offset_[i], end = entry_offset_[i + 1];
     if (end - begin < 2) continue;
@@ -294,12 +399,26 @@ void LevelSetFlow::project() {
     for (int e = begin; e < end; ++e) bands_[entry_band_[e]].phi(entry_local_[e]) -= shift;
     const int v = band_vertices_[i];
     const int phase = bands_[entry_band_[best]].phase;
-    if (phase != vertex_phases_(v)) {
-      vertex_phases_(v) = phase;
-      for (int e = begin; e < end; ++e)
-        if (bands_[entry_band_[e]].depth[entry_local_[e]] >= rings - 3) band_exhausted_ = true;
+    if (phase == vertex_phases_(v)) continue;
+    // No nucleation: a phase advances across edges only. The linearised scheme is not monotone and can overshoot
+    // near the ridges of the distance functions, which would otherwise seed specks of a phase far from its front.
+    bool reached = false;
+    for (int w : neighbours[v]) reached |= vertex_phases_(w) == phase;
+    if (!reached) {
+      // Keep the old phase: swap the two smallest values so it stays the only negative one.
+      for (int e = begin; e < end; ++e) {
+        double& value = bands_[entry_band_[e]].phi(entry_local_[e]);
+        if (e == best) value = 0.5 * (m2 - m1);
+        else if (bands_[entry_band_[e]].phase == vertex_phases_(v)) value = -0.5 * (m2 - m1);
+      }
+      continue;
     }
+    changed_.emplace_back(v, phase);
+    for (int e = begin; e < end; ++e)
+      if (bands_[entry_band_[e]].depth[entry_local_[e]] >= rings - 3) band_exhausted_ = true;
   }
+  // Committed after the sweep, so "reached" looks at the phases before this step.
+  for (const auto& [v, phase] : changed_) vertex_phases_(v) = phase;
 }
 
 double LevelSetFlow::step() {
@@ -333,8 +452,9 @@ double LevelSetFlow::bare_product_seconds(int repeats) const {
   for (int r = 0; r < repeats; ++r) {
     const auto start = std::chrono::steady_clock::now();
     for (const auto& band : bands_) {
-      const Vector grad = band.G * band.phi;
-      const Vector div = band.D * grad;
+      const SparseMatrix& flux_op = options_.divergence == Divergence::Paper ? band.G : band.flux;
+      const Vector grad = flux_op * band.phi;
+      const Vector div = band.divergence * grad;
       sink += div.size() ? div(0) : 0.0;
     }
     best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());

@@ -97,7 +97,7 @@ TEST(Refine, LoopSettlesAtTheNeck) {
   const IntVector labels = label_faces(m, [](const Vec3& c) { return c.z() < 0.45 ? 0 : 1; });
   RefineOptions options;
   options.criterion = Criterion::Constriction;
-  options.flow.max_steps = 3000;
+  options.flow.max_steps = 20000;
   const RefineResult r = refine(m.V, m.F, labels, options);
   EXPECT_TRUE(r.report.converged) << r.report.reason;
   const Stats s = distances(r.curves, [](const Vec3& p) { return p.z(); });
@@ -224,7 +224,8 @@ TEST(Refine, SplitAndMerge) {
   });
   RefineOptions options;
   options.criterion = Criterion::Constriction;
-  options.flow.max_steps = 60;
+  options.flow.time_step = 1e-4;
+  options.flow.max_steps = 170;  // t = 0.017: the bar (half-width 0.04) has pinched, the discs (r = 0.3) remain
   options.flow.convergence_tolerance = 0;
   const RefineResult split = refine(m.V, m.F, dumbbell, options);
   EXPECT_EQ(split.curves.curves.size(), 2u);
@@ -243,8 +244,8 @@ TEST(Refine, SplitAndMerge) {
   // The balloon grows phase 1 and 0 alike unless one is unlabelled: make the outside unlabelled (-1).
   IntVector pair_unlabelled = pair;
   for (Eigen::Index f = 0; f < pair.size(); ++f) pair_unlabelled(f) = pair(f) == 1 ? 1 : -1;
-  grow.flow.balloon = 4.0;
-  grow.flow.max_steps = 40;
+  grow.flow.balloon = 30.0;  // against phase -1 the front moves at nu / 2: outgrows the curvature 1 / 0.17
+  grow.flow.max_steps = 220;  // t = 0.022
   const RefineResult merged = refine(m.V, m.F, pair_unlabelled, grow);
   EXPECT_EQ(merged.curves.curves.size(), 1u);
   ASSERT_FALSE(merged.report.events.empty());

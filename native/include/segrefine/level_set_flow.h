@@ -14,21 +14,33 @@
 
 namespace segrefine {
 
+// How div(g grad U / |grad U|) of Eq. 4 is discretised. |grad U| always comes from the paper's W_grad.
+enum class Divergence {
+  // P1 finite-element weak form with lumped areas: negative semi-definite for any mesh, so no mode can grow.
+  Weak,
+  // The paper's W_div (Eq. 10) of the paper's W_grad: has growing modes on irregular meshes (docs/design.md).
+  Paper,
+};
+
 enum class Scheme {
   SemiImplicit,  // (I - dt A(U^n)) U^{n+1} = U^n over the band, BiCGSTAB (DESIGN.md note 6)
   Explicit,      // U^{n+1} = U^n + dt A(U^n) U^n, the paper's scheme
 };
 
 struct FlowOptions {
-  Scheme scheme = Scheme::SemiImplicit;
+  Scheme scheme = Scheme::Explicit;
+  Divergence divergence = Divergence::Weak;
   int band_rings = 7;        // Omega = the k-ring of the curves (Step 2); the paper uses 7
   int reinit_interval = 20;  // reinitialise to signed distances every k steps (the paper: 20-40)
   int max_steps = 1000;      // hard cap (DESIGN.md note 11)
-  // Time step; 0 = automatic. Explicit: the paper's rule (1/100 of the squared total curve length) clamped by the
-  // stability bound explicit_stability * h_min^2 of curvature flow. Semi-implicit: semi_implicit_scale * h_mean^2.
+  // Time step; 0 = automatic, from dt_stable = 2 / lambda, lambda a Gershgorin bound on the largest eigenvalue of
+  // the P1 Laplacian (so slivers, not the mean edge, set it). Explicit: the paper's rule (1/100 of the squared total
+  // curve length) clamped to explicit_stability * dt_stable. Semi-implicit: semi_implicit_scale * dt_stable (stable
+  // at any step, but long steps smooth phi across narrow gaps between reinitialisations: fronts two edges apart
+  // merge that the explicit scheme keeps apart).
   double time_step = 0;
-  double explicit_stability = 0.1;
-  double semi_implicit_scale = 1.0;
+  double explicit_stability = 0.5;
+  double semi_implicit_scale = 10.0;
   // Balloon force nu of Section 7.1, weighted by g: nu > 0 grows every balloon phase (shrinks it for nu < 0).
   double balloon = 0;
   double epsilon = 1e-3;  // |grad U| is regularised as sqrt(|grad U|^2 + epsilon^2) (DESIGN.md note 5)
@@ -69,6 +81,8 @@ class LevelSetFlow {
   double time_step() const { return dt_; }
   // Most BiCGSTAB iterations any semi-implicit solve needed so far.
   int solver_iterations() const { return last_solver_iterations_; }
+  // Semi-implicit steps that had to be split into substeps.
+  int solver_retries() const { return solver_retries_; }
   double mean_edge_length() const { return mean_edge_; }
   // Largest |phi now - phi at the last reinitialisation| near the zero sets.
   double motion_since_reinitialise() const;
@@ -83,16 +97,22 @@ class LevelSetFlow {
     std::vector<int> depth;
     int gradient_rows = 0;  // vertices[0, gradient_rows) are within band_rings: gradient computed there
     int updated_rows = 0;   // vertices[0, updated_rows) are within band_rings - 2: phi evolves there
-    SparseMatrix G, D;      // the operators restricted to the band, in local indices
+    // Band operators in local indices: G = the paper's W_grad rows (|grad phi| at the updated rows; in Paper mode
+    // also the flux points); flux = gradient at the flux points (Weak: P1 face gradients); divergence = from the
+    // flux points to the updated rows (Paper: W_div of Eq. 10; Weak: -M^-1 P^T diag(area)); flux_g = g there.
+    SparseMatrix G, flux, divergence;
+    Vector flux_g;
     Vector phi, phi_at_reinitialise;
   };
 
   void build_band(Band& band, const std::vector<int>& seeds);
   void signed_distance(Band& band, const std::vector<int>& crossing_faces, const Vector* previous_phi);
   void evolve(Band& band);
+  bool advance(const Band& band, double dt);
   void project();
   void index_bands();
   double automatic_time_step() const;
+  double stability_bound() const;
 
   // ---- members
   const Vertices& V_;
@@ -106,20 +126,21 @@ class LevelSetFlow {
   std::vector<Band> bands_;
   bool initialised_ = false;
   bool band_exhausted_ = false;
-  double dt_ = 0, mean_edge_ = 0, small_edge_ = 0, reach_ = 0;
-  int last_solver_iterations_ = 0;
+  double dt_ = 0, mean_edge_ = 0, reach_ = 0;
+  int last_solver_iterations_ = 0, solver_retries_ = 0;
 
   // Per-vertex (band, local index) entries of the vertices in some band (CSR over band_vertices_).
   std::vector<int> band_vertices_, entry_offset_, entry_band_, entry_local_;
   std::vector<int> band_slot_;  // #V: position in band_vertices_, -1 outside every band
 
   // Scratch of size #V, reset after each use so that per-call work stays proportional to the band.
-  std::vector<int> local_index_;
+  std::vector<int> local_index_, face_index_;
   std::vector<char> active_;
   Vector phi_scratch_, distance_scratch_;
   std::vector<int> touched_;
   FastMarchingWorkspace fmm_workspace_;
   Vector update_;  // per-band new values (reused)
+  std::vector<std::pair<int, int>> changed_;  // (vertex, new phase) found by a projection
 };
 
 }  // namespace segrefine
