@@ -39,7 +39,7 @@ def parse_arguments(argv):
     parser.add_argument("--colour-attribute", default="", help="colour attribute name")
     parser.add_argument("--image", default="", help="image datablock name (colour source IMAGE)")
     parser.add_argument("--criterion", default="concavity")
-    parser.add_argument("--scheme", default="semi_implicit")
+    parser.add_argument("--scheme", default="explicit")
     parser.add_argument("--band-rings", type=int)
     parser.add_argument("--reinit-interval", type=int)
     parser.add_argument("--max-steps", type=int)

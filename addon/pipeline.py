@@ -19,7 +19,7 @@ SCHEMES = ("semi_implicit", "explicit")
 # name: (type, default, minimum, maximum); the same defaults as the core's and the panel's.
 OPTION_SPECS = {
     "criterion": (str, "concavity", None, None),
-    "scheme": (str, "semi_implicit", None, None),
+    "scheme": (str, "explicit", None, None),
     "band_rings": (int, 7, 1, 100),
     "reinit_interval": (int, 20, 1, 10000),
     "max_steps": (int, 1000, 1, 1000000),

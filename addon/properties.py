@@ -33,7 +33,7 @@ class SegrefineSettings(bpy.types.PropertyGroup):
     criterion: EnumProperty(name="Criterion", description="What the boundaries are attracted to",
                             items=CRITERIA, default='CONCAVITY')
     scheme: EnumProperty(name="Scheme", description="Time stepping of the flow", items=SCHEMES,
-                         default='SEMI_IMPLICIT')
+                         default='EXPLICIT')
     band_rings: IntProperty(name="Band Rings", description="Width of the narrow band around the curves, in rings",
                             default=_defaults["band_rings"], min=1, max=100, soft_max=20)
     reinit_interval: IntProperty(name="Reinitialise Every",
@@ -67,7 +67,7 @@ SETTING_NAMES = ("segmentation_source", "attribute_name", "vertex_group", "colou
 def default_settings():
     """The PropertyGroup's defaults as a plain dict (for scripts that do not touch the scene)."""
     return {"segmentation_source": 'FACE_MAPS', "attribute_name": "", "vertex_group": "", "colour_source": 'NONE',
-            "colour_attribute": "", "image": None, "criterion": 'CONCAVITY', "scheme": 'SEMI_IMPLICIT',
+            "colour_attribute": "", "image": None, "criterion": 'CONCAVITY', "scheme": 'EXPLICIT',
             "band_rings": _defaults["band_rings"], "reinit_interval": _defaults["reinit_interval"],
             "max_steps": _defaults["max_steps"], "gamma": _defaults["gamma"], "balloon": _defaults["balloon"],
             "keep_segments": _defaults["keep_segments"], "all_selected": False, "curve_thickness": 0.15,

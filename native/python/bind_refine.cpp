@@ -2,6 +2,7 @@
 #include <pybind11/stl.h>
 
 #include "convert.h"
+#include "segrefine/colour.h"
 #include "segrefine/refine.h"
 
 namespace py = pybind11;
@@ -38,6 +39,17 @@ py::dict curve_to_dict(const Curve& c) {
 py::list curves_to_list(const ZeroLevelSet& z) {
   py::list out;
   for (const auto& c : z.curves) out.append(curve_to_dict(c));
+  return out;
+}
+
+// Colours as an (rows, 3) float array; corner colours may also come as (m, 3, 3).
+Colours to_colours(const py::object& object, const char* name, py::ssize_t rows) {
+  auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(object);
+  if (!a || a.size() != rows * 3 || a.shape(a.ndim() - 1) != 3)
+    throw std::invalid_argument(std::string(name) + " must be a float array with " + std::to_string(rows) +
+                                " RGB rows");
+  Colours out(rows, 3);
+  std::copy(a.data(), a.data() + a.size(), out.data());
   return out;
 }
 
@@ -94,16 +106,38 @@ void bind_refine(py::module_& m) {
       "refine",
       [](const py::array& V, const py::array& F, const py::array& face_labels, const std::string& criterion,
          const std::string& scheme, int band_rings, int reinit_interval, int max_steps, double gamma, double balloon,
-         double time_step, double convergence_tolerance, bool single_level_set, const py::object& indicator,
-         const py::object& progress) {
+         double time_step, double convergence_tolerance, bool single_level_set, bool keep_segments,
+         const py::object& vertex_colours, const py::object& corner_colours, const std::string& colour_measure,
+         const py::object& indicator, const py::object& progress) {
         const Vertices v = to_vertices(V);
         const Faces f = to_faces(F);
         const IntVector labels = to_int_vector(face_labels, "face_labels", f.rows());
         RefineOptions options;
         if (criterion == "concavity") options.criterion = Criterion::Concavity;
         else if (criterion == "constriction") options.criterion = Criterion::Constriction;
+        else if (criterion == "colour" || criterion == "color") options.criterion = Criterion::Colour;
         else if (criterion == "custom") options.criterion = Criterion::Custom;
-        else throw std::invalid_argument("criterion must be 'concavity', 'constriction' or 'custom', got '" + criterion + "'");
+        else throw std::invalid_argument("criterion must be 'concavity', 'colour', 'constriction' or 'custom', got '" + criterion + "'");
+        if (!vertex_colours.is_none() && !corner_colours.is_none())
+          throw std::invalid_argument("give vertex_colours or corner_colours, not both");
+        if ((!vertex_colours.is_none() || !corner_colours.is_none()) && options.criterion != Criterion::Colour)
+          throw std::invalid_argument("colours are only used with criterion='colour'");
+        if (options.criterion == Criterion::Colour) {
+          if (vertex_colours.is_none() && corner_colours.is_none())
+            throw std::invalid_argument("criterion='colour' needs vertex_colours (n, 3) or corner_colours (m, 3, 3)");
+          if (colour_measure == "hue") options.colour.measure = ColourMeasure::Hue;
+          else if (colour_measure == "lab") options.colour.measure = ColourMeasure::Lab;
+          else throw std::invalid_argument("colour_measure must be 'hue' or 'lab', got '" + colour_measure + "'");
+          options.colour.gamma = gamma;
+          if (!vertex_colours.is_none()) {
+            options.vertex_colours = to_colours(vertex_colours, "vertex_colours", v.rows());
+            check_colours(options.vertex_colours, v.rows(), "vertex_colours");
+          } else {
+            const Colours corners = to_colours(corner_colours, "corner_colours", 3 * f.rows());
+            check_colours(corners, 3 * f.rows(), "corner_colours");
+            options.vertex_colours = corner_to_vertex_colours(f, v, corners, static_cast<int>(v.rows()));
+          }
+        }
         if (scheme == "semi_implicit") options.flow.scheme = Scheme::SemiImplicit;
         else if (scheme == "explicit") options.flow.scheme = Scheme::Explicit;
         else throw std::invalid_argument("scheme must be 'semi_implicit' or 'explicit', got '" + scheme + "'");
@@ -125,6 +159,7 @@ void bind_refine(py::module_& m) {
         options.flow.time_step = time_step;
         options.flow.convergence_tolerance = convergence_tolerance;
         options.single_level_set = single_level_set;
+        options.flow.keep_segments = keep_segments;
         if (!progress.is_none()) {
           options.progress = [progress](double fraction, const ZeroLevelSet& curves) {
             py::gil_scoped_acquire acquire;
@@ -148,12 +183,16 @@ void bind_refine(py::module_& m) {
       py::arg("V"), py::arg("F"), py::arg("face_labels"), py::kw_only(), py::arg("criterion") = "concavity",
       py::arg("scheme") = "explicit", py::arg("band_rings") = 7, py::arg("reinit_interval") = 20,
       py::arg("max_steps") = 1000, py::arg("gamma") = 0.0, py::arg("balloon") = 0.0, py::arg("time_step") = 0.0,
-      py::arg("convergence_tolerance") = 0.02, py::arg("single_level_set") = false, py::arg("indicator") = py::none(),
+      py::arg("convergence_tolerance") = 0.02, py::arg("single_level_set") = false, py::arg("keep_segments") = false,
+      py::arg("vertex_colours") = py::none(), py::arg("corner_colours") = py::none(), py::arg("colour_measure") = "hue",
+      py::arg("indicator") = py::none(),
       py::arg("progress") = py::none(),
       R"doc(Refine a segmentation with the geodesic active contour flow (Kaplansky & Tal 2009, Algorithm 1).
 
 V: float64 (n, 3); F: int32/int64 (m, 3); face_labels: integer (m,), -1 = unlabelled.
-criterion: 'concavity' (g of Eq. 5), 'constriction' (g = 1) or 'custom' (indicator: float (n,) in [0, 1]).
+criterion: 'concavity' (g of Eq. 5), 'colour' (Section 7.1: vertex_colours (n, 3) or corner_colours (m, 3, 3),
+sRGB in [0, 1]; colour_measure 'hue' (the paper's) or 'lab'), 'constriction' (g = 1) or 'custom' (indicator:
+float (n,) in [0, 1]). keep_segments: no segment loses its last vertex (none vanishes).
 scheme: 'semi_implicit' (default) or 'explicit'. gamma: Eq. 5 scale, 0 = automatic. balloon: nu of Section 7.1,
 > 0 grows labelled segments. time_step: 0 = automatic. single_level_set: the paper's one-U mode (two-colourable
 segmentations only). progress(fraction, curves) is called every reinitialisation period; returning False cancels

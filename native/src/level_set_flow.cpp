@@ -42,6 +42,12 @@ LevelSetFlow::LevelSetFlow(const Vertices& V, const Faces& F, const Differential
   mean_edge_ /= static_cast<double>(ops.topology.edges.rows());
   reach_ = (options.band_rings + 3) * max_edge;
 
+  phase_size_.assign(num_phases, 0);
+  for (int v = 0; v < n; ++v) {
+    if (vertex_phases(v) < 0 || vertex_phases(v) >= num_phases)
+      throw std::invalid_argument("vertex_phases must lie in 0 .. num_phases - 1");
+    ++phase_size_[vertex_phases(v)];
+  }
   local_index_.assign(n, -1);
   face_index_.assign(ops.topology.num_faces, -1);
   active_.assign(n, 0);
@@ -402,8 +408,11 @@ void LevelSetFlow::project() {
     if (phase == vertex_phases_(v)) continue;
     // No nucleation: a phase advances across edges only. The linearised scheme is not monotone and can overshoot
     // near the ridges of the distance functions, which would otherwise seed specks of a phase far from its front.
+    // With keep_segments a phase also keeps its last vertex.
     bool reached = false;
     for (int w : neighbours[v]) reached |= vertex_phases_(w) == phase;
+    const int old_phase = vertex_phases_(v);
+    if (options_.keep_segments && phase_size_[old_phase] == 1) reached = false;
     if (!reached) {
       // Keep the old phase: swap the two smallest values so it stays the only negative one.
       for (int e = begin; e < end; ++e) {
@@ -414,6 +423,8 @@ void LevelSetFlow::project() {
       continue;
     }
     changed_.emplace_back(v, phase);
+    --phase_size_[old_phase];
+    ++phase_size_[phase];
     for (int e = begin; e < end; ++e)
       if (bands_[entry_band_[e]].depth[entry_local_[e]] >= rings - 3) band_exhausted_ = true;
   }

@@ -211,6 +211,11 @@ TEST(Refine, SegmentVanishesCleanly) {
   EXPECT_EQ(r.report.events[0].kind, "vanished");
   EXPECT_EQ(r.report.events[0].label, 1);
   EXPECT_TRUE(r.report.converged);
+
+  options.flow.keep_segments = true;
+  const RefineResult kept = refine(m.V, m.F, labels, options);
+  EXPECT_GE((kept.vertex_labels.array() == 1).count(), 1);
+  EXPECT_TRUE(kept.report.events.empty());
 }
 
 // A dumbbell-shaped region splits into two (the paper's Fig. 5) and two nearby discs merge.

@@ -43,6 +43,8 @@ struct FlowOptions {
   double semi_implicit_scale = 10.0;
   // Balloon force nu of Section 7.1, weighted by g: nu > 0 grows every balloon phase (shrinks it for nu < 0).
   double balloon = 0;
+  // No phase gives up its last vertex: segments shrink to a vertex but never vanish.
+  bool keep_segments = false;
   double epsilon = 1e-3;  // |grad U| is regularised as sqrt(|grad U|^2 + epsilon^2) (DESIGN.md note 5)
   // Converged when, over `convergence_periods` consecutive reinitialisation periods, no edge crossing of the curves
   // moved more than convergence_tolerance mean edge lengths (scaled down for periods shorter in time than
@@ -141,6 +143,7 @@ class LevelSetFlow {
   FastMarchingWorkspace fmm_workspace_;
   Vector update_;  // per-band new values (reused)
   std::vector<std::pair<int, int>> changed_;  // (vertex, new phase) found by a projection
+  std::vector<int> phase_size_;               // vertices per phase (for keep_segments)
 };
 
 }  // namespace segrefine
