@@ -66,11 +66,13 @@ py::dict report_to_dict(const RefineReport& r) {
   d["reason"] = r.reason;
   d["seconds"] = py::dict(py::arg("precompute") = r.seconds_precompute, py::arg("flow") = r.seconds_flow,
                           py::arg("output") = r.seconds_output, py::arg("steps") = r.seconds_steps,
+                          py::arg("reinitialise") = r.seconds_reinitialise, py::arg("periods") = r.seconds_periods,
                           py::arg("bare_product") = r.seconds_bare_product,
                           py::arg("total") = r.seconds_precompute + r.seconds_flow + r.seconds_output);
   d["band_size"] = r.band_size;
   d["max_band_size"] = r.max_band_size;
   d["reinitialisations"] = r.reinitialisations;
+  d["band_rebuilds"] = r.band_rebuilds;
   d["time_step"] = r.time_step;
   d["gamma"] = r.gamma;
   d["mean_edge_length"] = r.mean_edge_length;

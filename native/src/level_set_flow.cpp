@@ -43,6 +43,7 @@ LevelSetFlow::LevelSetFlow(const Vertices& V, const Faces& F, const Differential
   reach_ = (options.band_rings + 3) * max_edge;
 
   phase_size_.assign(num_phases, 0);
+  phase_moved_.assign(num_phases, 0);
   for (int v = 0; v < n; ++v) {
     if (vertex_phases(v) < 0 || vertex_phases(v) >= num_phases)
       throw std::invalid_argument("vertex_phases must lie in 0 .. num_phases - 1");
@@ -137,15 +138,39 @@ void LevelSetFlow::reinitialise() {
       }
   }
 
-  for (int v : band_vertices_) band_slot_[v] = -1;
-  bands_.clear();
+  // Rebuild a phase's band (and its operators) only when its front has moved two rings or more from where the band
+  // was centred; otherwise recompute the distances on the band as it is. Phases that gained or lost their boundary
+  // gain or lose their band.
+  const bool all = !initialised_ || band_exhausted_;
+  bool rebuilt = all;
+  std::vector<Band> kept;
+  std::vector<char> has_band(num_phases_, 0);
+  for (auto& band : bands_)
+    if (!all && !crossing[band.phase].empty() && !phase_moved_[band.phase]) {
+      has_band[band.phase] = 1;
+      kept.push_back(std::move(band));
+    } else {
+      rebuilt = true;
+    }
   for (int p = 0; p < num_phases_; ++p) {
-    if (crossing[p].empty()) continue;  // the phase fills its components or has vanished: nothing to evolve
+    if (has_band[p] || crossing[p].empty()) continue;  // no boundary: the phase fills its components or vanished
     Band band;
     band.phase = p;
     std::vector<int> seeds;
     for (const auto& [v, value] : corner_values[p]) seeds.push_back(v);
     build_band(band, seeds);
+    kept.push_back(std::move(band));
+    rebuilt = true;
+    ++rebuilds_;
+  }
+  if (rebuilt) {
+    for (int v : band_vertices_) band_slot_[v] = -1;
+    std::sort(kept.begin(), kept.end(), [](const Band& a, const Band& b) { return a.phase < b.phase; });
+  }
+  bands_ = std::move(kept);
+  std::fill(phase_moved_.begin(), phase_moved_.end(), 0);
+  for (auto& band : bands_) {
+    const int p = band.phase;
     for (const auto& [v, value] : corner_values[p]) phi_scratch_(v) = value;
     for (int v : band.vertices) active_[v] = 1;
     distance_to_zero_set(V_, F_, t, phi_scratch_, &crossing[p], INFINITY, &active_, distance_scratch_, touched_,
@@ -160,7 +185,10 @@ void LevelSetFlow::reinitialise() {
     for (int v : band.vertices) active_[v] = 0;
     for (const auto& [v, value] : corner_values[p]) phi_scratch_(v) = 0;
     band.phi_at_reinitialise = band.phi;
-    bands_.push_back(std::move(band));
+  }
+  if (!rebuilt) {
+    initialised_ = true;
+    return;
   }
   index_bands();
   initialised_ = true;
@@ -425,8 +453,11 @@ void LevelSetFlow::project() {
     changed_.emplace_back(v, phase);
     --phase_size_[old_phase];
     ++phase_size_[phase];
-    for (int e = begin; e < end; ++e)
-      if (bands_[entry_band_[e]].depth[entry_local_[e]] >= rings - 3) band_exhausted_ = true;
+    for (int e = begin; e < end; ++e) {
+      const int depth = bands_[entry_band_[e]].depth[entry_local_[e]];
+      if (depth >= 2) phase_moved_[phase] = phase_moved_[old_phase] = 1;
+      if (depth >= rings - 3) band_exhausted_ = true;
+    }
   }
   // Committed after the sweep, so "reached" looks at the phases before this step.
   for (const auto& [v, phase] : changed_) vertex_phases_(v) = phase;

@@ -213,6 +213,7 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
     // End of a period: convergence test (DESIGN.md note 11), progress, then Step 1 again. The crossings' motion is
     // compared with the tolerance scaled by the period's duration, relative to reinit_interval steps of h^2, so
     // the small explicit steps are not mistaken for convergence.
+    const auto period_start = Clock::now();
     const ZeroLevelSet current = extract();
     const auto now_crossings = crossings(current);
     const double h = flow.mean_edge_length();
@@ -237,12 +238,16 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
       break;
     }
     if (step < options.flow.max_steps) {
+      report.seconds_periods += seconds_since(period_start);
+      const auto reinit_start = Clock::now();
       flow.reinitialise();
+      report.seconds_reinitialise += seconds_since(reinit_start);
       ++report.reinitialisations;
       report.max_band_size = std::max(report.max_band_size, flow.band_size());
     }
   }
   report.seconds_flow = seconds_since(flow_start);
+  report.band_rebuilds = flow.band_rebuilds();
   report.seconds_bare_product = flow.bare_product_seconds(5);
 
   // Output: curves, vertex and face labels in the caller's labels, topology events.

@@ -19,6 +19,7 @@ struct Command {
 
 // One line per subcommand.
 const Command kCommands[] = {
+    {"refine", segrefine::cli::run_refine, "refine a segmentation: labels, curves through faces, JSON report"},
     {"segment", segrefine::cli::run_segment, "automatic initial segmentation (CGAL shape diameter function)"},
     {"evaluate", segrefine::cli::run_evaluate, "Princeton benchmark metrics against reference segmentations, JSON"},
 };

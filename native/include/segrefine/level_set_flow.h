@@ -65,8 +65,9 @@ class LevelSetFlow {
                std::vector<char> balloon_phase = {});
 
   // ---- methods
-  // Rebuilds every phase's band around its current boundary and resets phi to signed distances, seeded exactly
-  // from the zero crossings (DESIGN.md note 7), so the curves do not move.
+  // Resets phi to signed distances, seeded exactly from the zero crossings (DESIGN.md note 7), so the curves do not
+  // move. A phase's band is rebuilt around its current boundary when that front has moved two rings or more since
+  // it was built; otherwise it is kept with its operators.
   void reinitialise();
   // One time step of every phase, then the projection. Returns the largest |change of phi| at vertices near the
   // zero sets (a displacement, since |grad phi| ~ 1).
@@ -80,6 +81,8 @@ class LevelSetFlow {
   int num_phases() const { return num_phases_; }
   // Vertices in at least one band.
   int band_size() const { return static_cast<int>(band_vertices_.size()); }
+  // Phase bands built, the first builds included.
+  int band_rebuilds() const { return rebuilds_; }
   double time_step() const { return dt_; }
   // Most BiCGSTAB iterations any semi-implicit solve needed so far.
   int solver_iterations() const { return last_solver_iterations_; }
@@ -128,6 +131,8 @@ class LevelSetFlow {
   std::vector<Band> bands_;
   bool initialised_ = false;
   bool band_exhausted_ = false;
+  std::vector<char> phase_moved_;  // per phase: its front moved two rings or more from where its band was built
+  int rebuilds_ = 0;
   double dt_ = 0, mean_edge_ = 0, reach_ = 0;
   int last_solver_iterations_ = 0, solver_retries_ = 0;
 

@@ -55,11 +55,14 @@ struct RefineReport {
   bool converged = false;
   std::string reason;  // "stationary" (zero set stopped moving) or "step cap"
   double seconds_precompute = 0, seconds_flow = 0, seconds_output = 0;
-  double seconds_steps = 0;         // the part of seconds_flow spent in flow steps (the rest: reinitialisation)
+  double seconds_steps = 0;         // parts of seconds_flow: flow steps, reinitialisations, and the end-of-period
+  double seconds_reinitialise = 0;  // work (curve extraction, convergence test, energy, progress callback)
+  double seconds_periods = 0;
   double seconds_bare_product = 0;  // one bare band operator product at the end (LevelSetFlow::bare_product_seconds)
   int band_size = 0;  // vertices in the bands at the end (largest over the run in max_band_size)
   int max_band_size = 0;
   int reinitialisations = 0;
+  int band_rebuilds = 0;  // reinitialisations that also rebuilt the bands (the first build included)
   double time_step = 0, gamma = 0, mean_edge_length = 0;
   int curve_count = 0;
   double curve_length = 0;
