@@ -1,5 +1,7 @@
 // segrefine refine MESH --labels IN.seg --out-labels OUT.seg --out-curves OUT.obj --report OUT.json [options]
+#include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <iostream>
 #include <sstream>
 
@@ -19,10 +21,17 @@ Colours read_colours(const std::string& path, Eigen::Index expected, const char*
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    // strtod, not operator>>, so that "nan" and "inf" are read and then rejected as out of range.
     std::istringstream fields(line);
+    std::vector<std::string> tokens{std::istream_iterator<std::string>(fields), std::istream_iterator<std::string>()};
     Vec3 c;
-    std::string extra;
-    if (!(fields >> c(0) >> c(1) >> c(2)) || (fields >> extra))
+    bool numbers = tokens.size() == 3;
+    for (size_t k = 0; numbers && k < 3; ++k) {
+      char* end = nullptr;
+      c(k) = std::strtod(tokens[k].c_str(), &end);
+      numbers = end && *end == '\0';
+    }
+    if (!numbers)
       throw std::invalid_argument(path + ":" + std::to_string(number) + ": expected three numbers 'r g b'");
     for (int k = 0; k < 3; ++k)
       if (!(c(k) >= 0 && c(k) <= 1))
