@@ -6,59 +6,47 @@
 namespace py = pybind11;
 
 namespace segrefine::python {
-namespace {
-
-FitOptions fit_options(const std::string& fit) {
-  FitOptions options;
-  if (fit == "quadratic") options.function_fit = FunctionFit::Quadratic;
-  else if (fit == "linear") options.function_fit = FunctionFit::Linear;
-  else throw std::invalid_argument("fit must be 'quadratic' or 'linear', got '" + fit + "'");
-  return options;
-}
-
-}  // namespace
 
 void bind_operators(py::module_& m) {
   m.def(
       "gradient_operator",
-      [](const py::array& V, const py::array& F, const std::string& fit) {
+      [](const py::array& V, const py::array& F) {
         const Vertices v = to_vertices(V);
         const Faces f = to_faces(F);
         SparseMatrix G;
         {
           py::gil_scoped_release release;
-          G = build_operators(v, f, fit_options(fit)).gradient;
+          G = build_operators(v, f).gradient;
         }
         return to_scipy_csr(G);
       },
-      py::arg("V"), py::arg("F"), py::arg("fit") = "quadratic",
+      py::arg("V"), py::arg("F"),
       "Surface gradient operator (paper Eq. 6-7): scipy.sparse.csr_matrix of shape (3n, n), rows x0, y0, z0, x1, ...\n"
-      "V: float64 (n, 3); F: int32 or int64 (m, 3). fit: 'quadratic' (default, second order) or 'linear' (the fit of\n"
-      "the function; the flow uses 'linear', see docs/design.md). Raises ValueError on invalid meshes.");
+      "V: float64 (n, 3); F: int32 or int64 (m, 3). Raises ValueError on invalid meshes.");
   m.def(
       "divergence_operator",
-      [](const py::array& V, const py::array& F, const std::string& fit) {
+      [](const py::array& V, const py::array& F) {
         const Vertices v = to_vertices(V);
         const Faces f = to_faces(F);
         SparseMatrix D;
         {
           py::gil_scoped_release release;
-          D = build_operators(v, f, fit_options(fit)).divergence;
+          D = build_operators(v, f).divergence;
         }
         return to_scipy_csr(D);
       },
-      py::arg("V"), py::arg("F"), py::arg("fit") = "quadratic",
+      py::arg("V"), py::arg("F"),
       "Surface divergence operator (paper Eq. 10): scipy.sparse.csr_matrix of shape (n, 3n), columns x0, y0, z0, "
       "x1, ...\nV: float64 (n, 3); F: int32 or int64 (m, 3). Raises ValueError on invalid meshes.");
   m.def(
       "local_fit_info",
-      [](const py::array& V, const py::array& F, const std::string& fit) {
+      [](const py::array& V, const py::array& F) {
         const Vertices v = to_vertices(V);
         const Faces f = to_faces(F);
         DifferentialOperators ops;
         {
           py::gil_scoped_release release;
-          ops = build_operators(v, f, fit_options(fit));
+          ops = build_operators(v, f);
         }
         const auto n = static_cast<py::ssize_t>(ops.fits.size());
         py::array_t<std::int32_t> kind(n);
@@ -76,7 +64,7 @@ void bind_operators(py::module_& m) {
         out["normals"] = normals;
         return out;
       },
-      py::arg("V"), py::arg("F"), py::arg("fit") = "quadratic",
+      py::arg("V"), py::arg("F"),
       "Per-vertex fit details: fit_kind (0 quadratic 1-ring, 1 quadratic 2-ring, 2 linear 1-ring, 3 linear 2-ring),\n"
       "principal curvatures k_min/k_max of the fitted surface w.r.t. normals (positive bending away from the normal).");
 }

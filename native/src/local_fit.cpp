@@ -165,31 +165,9 @@ std::vector<LocalFit> local_fits(const Vertices& V, const MeshTopology& topology
     if (!fit.ok) throw std::invalid_argument("vertex " + std::to_string(v) + ": no well-conditioned local fit");
 
     const bool quadratic = lf.kind == FitKind::Quadratic || lf.kind == FitKind::QuadraticTwoRing;
-    int row_u = quadratic ? 3 : 0, row_v = quadratic ? 4 : 1;
+    const int row_u = quadratic ? 3 : 0, row_v = quadratic ? 4 : 1;
     const Eigen::VectorXd w_geom = fit.phi * height;
     const double hu = w_geom(row_u), hv = w_geom(row_v);
-    if (options.function_fit == FunctionFit::Linear && quadratic) {
-      // Same frame and geometry, a linear fit of the function (1-ring, else 2-ring: always conditioned enough here,
-      // since the quadratic fit on one of them was).
-      for (const std::vector<int>* support : {&one_ring, &ring2}) {
-        if (support == &ring2 && ring2.empty()) ring2 = two_ring(topology, v);
-        const int n = static_cast<int>(support->size());
-        Eigen::VectorXd u(n), w(n);
-        for (int i = 0; i < n; ++i) {
-          const Vec3 d = Vec3(V.row((*support)[i])) - p0;
-          u(i) = d.dot(lf.t1);
-          w(i) = d.dot(lf.t2);
-        }
-        Fit linear = fit_operator<3>(u, w, options.max_condition);
-        if (linear.ok) {
-          fit = std::move(linear);
-          lf.support = *support;
-          row_u = 0;
-          row_v = 1;
-          break;
-        }
-      }
-    }
     // First fundamental form of chi(u,v) = (u, v, h(u,v)) (DESIGN.md note 1: 1 + h_u^2, not the paper's 1 - w1^2).
     const double E = 1 + hu * hu, Fm = hu * hv, G = 1 + hv * hv, det = E * G - Fm * Fm;
     const Vec3 chi_u = lf.t1 + hu * lf.normal, chi_v = lf.t2 + hv * lf.normal;

@@ -14,8 +14,8 @@ namespace segrefine {
 enum class FitKind : int { Quadratic = 0, QuadraticTwoRing = 1, Linear = 2, LinearTwoRing = 3 };
 
 struct LocalFit {
-  std::vector<int> support;  // vertex ids of the function fit; support[0] is the centre vertex
-  FitKind kind = FitKind::Quadratic;  // the geometry fit
+  std::vector<int> support;  // vertex ids; support[0] is the centre vertex
+  FitKind kind = FitKind::Quadratic;
   double condition = 1.0;  // 2-norm condition number of the (radius-scaled) design matrix
   Vec3 normal, t1, t2;     // frame: normal from the fan of faces, t1/t2 span the tangent plane
   // gradient  3 by #support: grad_M f(centre) = gradient * f(support) (Eq. 6-7 with E, F, G of the fitted surface)
@@ -26,19 +26,9 @@ struct LocalFit {
 };
 
 // Options of the fits.
-// The fit of the function being differentiated (Algorithm 2, Steps 3-4); the geometry (Steps 1-2) is always fitted
-// quadratically where it can be, for the frame and the curvature.
-enum class FunctionFit {
-  Quadratic,  // the same fit as the geometry: second-order accurate gradients (the accuracy study)
-  // Linear least squares on the 1-ring (2-ring if degenerate). First order, but W_div W_grad is then dissipative:
-  // with quadratic 1-ring fits it has growing modes on irregular meshes (docs/design.md), so the flow uses this.
-  Linear,
-};
-
 struct FitOptions {
   // A fit whose scaled design matrix has a larger condition number is rejected (next support or linear fit).
   double max_condition = 1e4;
-  FunctionFit function_fit = FunctionFit::Quadratic;
 };
 
 // Unit vertex normals: area-weighted face normals, with each vertex's fan oriented consistently by walking it
