@@ -107,7 +107,7 @@ void bind_refine(py::module_& m) {
   m.def(
       "refine",
       [](const py::array& V, const py::array& F, const py::array& face_labels, const std::string& criterion,
-         const std::string& scheme, int band_rings, int reinit_interval, int max_steps, double gamma, double balloon,
+         const std::string& scheme, const std::string& divergence, int band_rings, int reinit_interval, int max_steps, double gamma, double balloon,
          double time_step, double convergence_tolerance, bool single_level_set, bool keep_segments,
          const py::object& vertex_colours, const py::object& corner_colours, const std::string& colour_measure,
          const py::object& indicator, const py::object& progress) {
@@ -143,6 +143,9 @@ void bind_refine(py::module_& m) {
         if (scheme == "semi_implicit") options.flow.scheme = Scheme::SemiImplicit;
         else if (scheme == "explicit") options.flow.scheme = Scheme::Explicit;
         else throw std::invalid_argument("scheme must be 'semi_implicit' or 'explicit', got '" + scheme + "'");
+        if (divergence == "weak") options.flow.divergence = Divergence::Weak;
+        else if (divergence == "paper") options.flow.divergence = Divergence::Paper;
+        else throw std::invalid_argument("divergence must be 'weak' or 'paper', got '" + divergence + "'");
         if (!indicator.is_none()) {
           if (options.criterion != Criterion::Custom)
             throw std::invalid_argument("indicator is only used with criterion='custom'");
@@ -183,7 +186,7 @@ void bind_refine(py::module_& m) {
         return out;
       },
       py::arg("V"), py::arg("F"), py::arg("face_labels"), py::kw_only(), py::arg("criterion") = "concavity",
-      py::arg("scheme") = "explicit", py::arg("band_rings") = 7, py::arg("reinit_interval") = 20,
+      py::arg("scheme") = "explicit", py::arg("divergence") = "weak", py::arg("band_rings") = 7, py::arg("reinit_interval") = 20,
       py::arg("max_steps") = 1000, py::arg("gamma") = 0.0, py::arg("balloon") = 0.0, py::arg("time_step") = 0.0,
       py::arg("convergence_tolerance") = 0.02, py::arg("single_level_set") = false, py::arg("keep_segments") = false,
       py::arg("vertex_colours") = py::none(), py::arg("corner_colours") = py::none(), py::arg("colour_measure") = "hue",
@@ -195,7 +198,8 @@ V: float64 (n, 3); F: int32/int64 (m, 3); face_labels: integer (m,), -1 = unlabe
 criterion: 'concavity' (g of Eq. 5), 'colour' (Section 7.1: vertex_colours (n, 3) or corner_colours (m, 3, 3),
 sRGB in [0, 1]; colour_measure 'hue' (the paper's) or 'lab'), 'constriction' (g = 1) or 'custom' (indicator:
 float (n,) in [0, 1]). keep_segments: no segment loses its last vertex (none vanishes).
-scheme: 'semi_implicit' (default) or 'explicit'. gamma: Eq. 5 scale, 0 = automatic. balloon: nu of Section 7.1,
+scheme: 'explicit' (default) or 'semi_implicit'. divergence: 'weak' (default, P1 weak form: stable on any mesh) or
+'paper' (Eq. 10's W_div of the quadratic-fit W_grad: unstable on irregular meshes, kept to compare). gamma: Eq. 5 scale, 0 = automatic. balloon: nu of Section 7.1,
 > 0 grows labelled segments. time_step: 0 = automatic. single_level_set: the paper's one-U mode (two-colourable
 segmentations only). progress(fraction, curves) is called every reinitialisation period; returning False cancels
 and raises Cancelled. The GIL is released while the flow runs.

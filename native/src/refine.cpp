@@ -148,9 +148,7 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
   const auto start = Clock::now();
   RefineResult result;
   RefineReport& report = result.report;
-  FitOptions fit_options;
-  fit_options.function_fit = options.function_fit;
-  const DifferentialOperators ops = build_operators(V, F, fit_options);
+  const DifferentialOperators ops = build_operators(V, F);
   const MeshTopology& t = ops.topology;
   check_labels(face_labels, t.num_faces);
   if (options.flow.max_steps < 0) throw std::invalid_argument("max_steps must be non-negative");

@@ -28,9 +28,6 @@ struct RefineOptions {
   ColourOptions colour;
   Vector indicator;  // #V g in [0, 1], used with Criterion::Custom
   FlowOptions flow;
-  // Fit of U behind W_grad and W_div in the flow. Linear by default: the composition with quadratic fits has
-  // growing modes on irregular meshes (docs/design.md); Quadratic is kept for comparison on regular meshes.
-  FunctionFit function_fit = FunctionFit::Linear;
   // The paper's single level set U with alternating signs: only for segmentations whose adjacency graph is
   // two-colourable (kept to compare against; the default handles any segmentation).
   bool single_level_set = false;

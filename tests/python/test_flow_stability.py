@@ -1,0 +1,52 @@
+"""Why the flow uses the weak (P1) divergence: composed with the paper's W_grad, the paper's W_div (Eq. 10) has
+growing modes on irregular meshes, so the level-set flow built on it fragments there; the weak form does not."""
+import numpy as np
+
+import _segrefine
+from meshes import grid, irregular_grid
+
+
+def interior(V):
+    return np.all((V[:, :2] > 1e-9) & (V[:, :2] < 1 - 1e-9), axis=1)
+
+
+def test_paper_divergence_of_gradient_has_growing_modes_on_irregular_meshes():
+    # Regular grid: W_div W_grad is a dissipative Laplacian (all eigenvalues of the interior block have real
+    # part < 0). Jittered, random diagonals: eigenvalues with large positive real part appear.
+    for (V, F), grows in [(grid(20), False), (irregular_grid(20, np.random.default_rng(1), jitter=0.4, warp=1.0), True)]:
+        L = (_segrefine.divergence_operator(V, F) @ _segrefine.gradient_operator(V, F)).toarray()
+        keep = interior(V)
+        largest = np.linalg.eigvals(L[np.ix_(keep, keep)]).real.max()
+        h = np.quantile(np.linalg.norm(V[F[:, [1, 2, 0]]] - V[F], axis=2), 0.1)
+        assert (largest * h * h > 1.0) == grows, largest * h * h
+
+
+def circle_problem():
+    """A disc of radius 0.5 on a jittered 60 x 60 grid of [-1, 1]^2, and a stable explicit step (0.1 h_10^2)."""
+    V, F = irregular_grid(60, np.random.default_rng(1), jitter=0.4, warp=1.0)
+    V[:, :2] = 2 * V[:, :2] - 1
+    labels = (np.linalg.norm(V[F].mean(axis=1)[:, :2], axis=1) < 0.5).astype(np.int32)
+    h10 = np.quantile(np.linalg.norm(V[F[:, [1, 2, 0]]] - V[F], axis=2), 0.1)
+    return V, F, labels, 0.1 * h10 ** 2
+
+
+def test_weak_divergence_keeps_a_shrinking_circle_round_on_an_irregular_mesh():
+    V, F, labels, dt = circle_problem()
+    T = 0.06
+    out = _segrefine.refine(V, F, labels, criterion="constriction", max_steps=0)
+    r0 = np.linalg.norm(out["curves"][0]["points"][:, :2], axis=1).mean()
+    out = _segrefine.refine(V, F, labels, criterion="constriction", time_step=dt, max_steps=int(T / dt),
+                            convergence_tolerance=0)
+    assert len(out["curves"]) == 1
+    r = np.linalg.norm(out["curves"][0]["points"][:, :2], axis=1)
+    h = 2 / 60
+    # Curve-shortening: r^2 = r0^2 - 2t, within a third of an edge; round within a fifth of an edge.
+    assert abs(r.mean() - np.sqrt(r0 ** 2 - 2 * T)) < h / 3
+    assert r.std() < h / 5
+
+
+def test_paper_divergence_fragments_the_same_circle():
+    V, F, labels, dt = circle_problem()
+    out = _segrefine.refine(V, F, labels, criterion="constriction", divergence="paper", time_step=dt, max_steps=40,
+                            convergence_tolerance=0)
+    assert len(out["curves"]) > 1
