@@ -120,7 +120,8 @@ def ms(x):
 # ---------------------------------------------------------------------------------------------------------------
 def part_band(sr, args):
     """Per-step cost against band size: tube resolution nv and band_rings varied; fixed step counts."""
-    print("\n## Per step against band size (torus, nu = 4 nv; explicit 200 steps, semi-implicit 60; best of 3)")
+    print("\n## Per step against band size (torus, nu = 4 nv; explicit 200 steps, semi-implicit 60; best of "
+          f"{args.repeats})")
     print(f"{'nv':>4} {'vertices':>8} {'rings':>5} {'band':>6} | {'expl ms/step':>12} {'bare ms':>8} {'ratio':>6} | "
           f"{'semi ms/step':>12} {'ratio':>6} | {'reinit ms':>9} {'period ms':>9}")
     rows = []
