@@ -73,6 +73,7 @@ py::dict report_to_dict(const RefineReport& r) {
   d["max_band_size"] = r.max_band_size;
   d["reinitialisations"] = r.reinitialisations;
   d["band_rebuilds"] = r.band_rebuilds;
+  d["mass_scaled_vertices"] = r.mass_scaled_vertices;
   d["time_step"] = r.time_step;
   d["gamma"] = r.gamma;
   d["mean_edge_length"] = r.mean_edge_length;

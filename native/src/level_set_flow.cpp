@@ -55,24 +55,33 @@ LevelSetFlow::LevelSetFlow(const Vertices& V, const Faces& F, const Differential
   band_slot_.assign(n, -1);
   phi_scratch_ = Vector::Zero(n);
   distance_scratch_ = Vector::Constant(n, INFINITY);
-  reinitialise();
+  row_bound_ = p1_row_bounds();
   dt_ = options.time_step > 0 ? options.time_step : automatic_time_step();
+  if (options.scheme == Scheme::Explicit && options.divergence == Divergence::Weak)
+    for (Eigen::Index v = 0; v < row_bound_.size(); ++v) mass_scaled_ += dt_ * row_bound_(v) > 1;
+  reinitialise();
 }
 
 double LevelSetFlow::automatic_time_step() const {
-  if (options_.scheme == Scheme::SemiImplicit) return options_.semi_implicit_scale * stability_bound();
-  // The paper's rule needs the total curve length: about one mean edge per crossed face, each face counted by the
-  // two phases it separates.
-  double crossed = 0;
-  for (const auto& band : bands_)
-    for (size_t i = 0; i < band.vertices.size() && band.depth[i] == 0; ++i) crossed += 1;
-  const double length = 0.5 * crossed * mean_edge_;
-  return std::min(length * length / 100, options_.explicit_stability * stability_bound());
+  // Stable step for all but the stiffest 5% of vertices (slivers); those get their lumped mass scaled up in the
+  // explicit scheme (see build_band), which slows them without moving the steady state.
+  std::vector<double> bounds(row_bound_.data(), row_bound_.data() + row_bound_.size());
+  const size_t q = static_cast<size_t>(0.95 * (bounds.size() - 1));
+  std::nth_element(bounds.begin(), bounds.begin() + q, bounds.end());
+  const double stable = 2 / bounds[q];
+  if (options_.scheme == Scheme::SemiImplicit) return options_.semi_implicit_scale * stable;
+  // The paper's rule needs the total curve length: about one mean edge per face where phases meet.
+  int crossed = 0;
+  for (Eigen::Index f = 0; f < F_.rows(); ++f)
+    crossed += vertex_phases_(F_(f, 0)) != vertex_phases_(F_(f, 1)) || vertex_phases_(F_(f, 1)) != vertex_phases_(F_(f, 2));
+  const double length = crossed * mean_edge_;
+  return std::min(length * length / 100, options_.explicit_stability * stable);
 }
 
-// 2 / (Gershgorin bound on the largest eigenvalue of the P1 Laplacian M^-1 K): the explicit curvature-flow step
-// that is stable with g <= 1 and |grad phi| ~ 1. Slivers, not the mean edge, decide it.
-double LevelSetFlow::stability_bound() const {
+// Per vertex, the Gershgorin bound sum_j |K_ij| / M_i on the eigenvalues of the P1 Laplacian M^-1 K: an explicit
+// curvature-flow step at vertex i is stable for dt <= 2 / bound (with g <= 1 and |grad phi| ~ 1). On PSB meshes the
+// largest bound is within 2x of the largest eigenvalue.
+Vector LevelSetFlow::p1_row_bounds() const {
   const int n = ops_.topology.num_vertices;
   Vector row_sum = Vector::Zero(n), lumped = Vector::Zero(n);
   for (Eigen::Index f = 0; f < F_.rows(); ++f) {
@@ -86,7 +95,7 @@ double LevelSetFlow::stability_bound() const {
       for (int b = 0; b < 3; ++b) row_sum(F_(f, a)) += area * std::abs(basis[a].dot(basis[b]));
     }
   }
-  return 2 / row_sum.cwiseQuotient(lumped).maxCoeff();
+  return row_sum.cwiseQuotient(lumped);
 }
 
 double LevelSetFlow::phi(int v, int phase) const {
@@ -141,7 +150,8 @@ void LevelSetFlow::reinitialise() {
   // Rebuild a phase's band (and its operators) only when its front has moved two rings or more from where the band
   // was centred; otherwise recompute the distances on the band as it is. Phases that gained or lost their boundary
   // gain or lose their band.
-  const bool all = !initialised_ || band_exhausted_;
+  const bool all = !initialised_;  // an exhausted band has its phase marked as moved (project)
+  band_exhausted_ = false;
   bool rebuilt = all;
   std::vector<Band> kept;
   std::vector<char> has_band(num_phases_, 0);
@@ -192,7 +202,6 @@ void LevelSetFlow::reinitialise() {
   }
   index_bands();
   initialised_ = true;
-  band_exhausted_ = false;
 }
 
 void LevelSetFlow::build_band(Band& band, const std::vector<int>& seeds) {
@@ -284,6 +293,8 @@ void LevelSetFlow::build_band(Band& band, const std::vector<int>& seeds) {
       const int v = band.vertices[i];
       double lumped = 0;
       for (int f : t.vertex_faces[v]) lumped += area[face_index_[f]] / 3;
+      // Selective mass scaling: a vertex too stiff for the explicit step (dt * bound > 1) gets a larger lumped mass.
+      if (options_.scheme == Scheme::Explicit) lumped *= std::max(1.0, dt_ * row_bound_(v));
       for (int f : t.vertex_faces[v]) {
         const int k = face_index_[f];
         const int c = F_(f, 0) == v ? 0 : (F_(f, 1) == v ? 1 : 2);
@@ -453,9 +464,12 @@ void LevelSetFlow::project() {
     changed_.emplace_back(v, phase);
     --phase_size_[old_phase];
     ++phase_size_[phase];
+    // Only the two fronts involved moved: the bands of other phases holding v are unaffected.
     for (int e = begin; e < end; ++e) {
+      const int band_phase = bands_[entry_band_[e]].phase;
+      if (band_phase != phase && band_phase != old_phase) continue;
       const int depth = bands_[entry_band_[e]].depth[entry_local_[e]];
-      if (depth >= 2) phase_moved_[phase] = phase_moved_[old_phase] = 1;
+      if (depth >= 2) phase_moved_[band_phase] = 1;
       if (depth >= rings - 3) band_exhausted_ = true;
     }
   }

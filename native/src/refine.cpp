@@ -246,6 +246,7 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
   }
   report.seconds_flow = seconds_since(flow_start);
   report.band_rebuilds = flow.band_rebuilds();
+  report.mass_scaled_vertices = flow.mass_scaled_vertices();
   report.seconds_bare_product = flow.bare_product_seconds(5);
 
   // Output: curves, vertex and face labels in the caller's labels, topology events.

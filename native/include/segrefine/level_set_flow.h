@@ -33,11 +33,12 @@ struct FlowOptions {
   int band_rings = 7;        // Omega = the k-ring of the curves (Step 2); the paper uses 7
   int reinit_interval = 20;  // reinitialise to signed distances every k steps (the paper: 20-40)
   int max_steps = 1000;      // hard cap (DESIGN.md note 11)
-  // Time step; 0 = automatic, from dt_stable = 2 / lambda, lambda a Gershgorin bound on the largest eigenvalue of
-  // the P1 Laplacian (so slivers, not the mean edge, set it). Explicit: the paper's rule (1/100 of the squared total
-  // curve length) clamped to explicit_stability * dt_stable. Semi-implicit: semi_implicit_scale * dt_stable (stable
-  // at any step, but long steps smooth phi across narrow gaps between reinitialisations: fronts two edges apart
-  // merge that the explicit scheme keeps apart).
+  // Time step; 0 = automatic, from dt_stable = 2 / lambda, lambda the 95th percentile over vertices of Gershgorin
+  // bounds on the P1 Laplacian's eigenvalues. Explicit: the paper's rule (1/100 of the squared total curve length)
+  // clamped to explicit_stability * dt_stable; the stiffer vertices (slivers) get their lumped mass scaled so that
+  // every vertex is stable: they move slower, the steady state is the same. Semi-implicit: semi_implicit_scale *
+  // dt_stable (stable at any step, but the linearised scheme moves strongly curved fronts too slowly and merges
+  // fronts two edges apart at long steps).
   double time_step = 0;
   double explicit_stability = 0.5;
   double semi_implicit_scale = 10.0;
@@ -81,6 +82,8 @@ class LevelSetFlow {
   int num_phases() const { return num_phases_; }
   // Vertices in at least one band.
   int band_size() const { return static_cast<int>(band_vertices_.size()); }
+  // Vertices slowed by selective mass scaling in the explicit scheme (their steady state is unchanged).
+  int mass_scaled_vertices() const { return mass_scaled_; }
   // Phase bands built, the first builds included.
   int band_rebuilds() const { return rebuilds_; }
   double time_step() const { return dt_; }
@@ -117,7 +120,7 @@ class LevelSetFlow {
   void project();
   void index_bands();
   double automatic_time_step() const;
-  double stability_bound() const;
+  Vector p1_row_bounds() const;
 
   // ---- members
   const Vertices& V_;
@@ -133,6 +136,8 @@ class LevelSetFlow {
   bool band_exhausted_ = false;
   std::vector<char> phase_moved_;  // per phase: its front moved two rings or more from where its band was built
   int rebuilds_ = 0;
+  Vector row_bound_;     // #V Gershgorin bounds of the P1 Laplacian (p1_row_bounds)
+  int mass_scaled_ = 0;  // vertices whose lumped mass the explicit step scales up
   double dt_ = 0, mean_edge_ = 0, reach_ = 0;
   int last_solver_iterations_ = 0, solver_retries_ = 0;
 

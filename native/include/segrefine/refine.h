@@ -59,7 +59,8 @@ struct RefineReport {
   int band_size = 0;  // vertices in the bands at the end (largest over the run in max_band_size)
   int max_band_size = 0;
   int reinitialisations = 0;
-  int band_rebuilds = 0;  // reinitialisations that also rebuilt the bands (the first build included)
+  int band_rebuilds = 0;
+  int mass_scaled_vertices = 0;  // vertices slowed for explicit stability (LevelSetFlow::mass_scaled_vertices)  // reinitialisations that also rebuilt the bands (the first build included)
   double time_step = 0, gamma = 0, mean_edge_length = 0;
   int curve_count = 0;
   double curve_length = 0;
