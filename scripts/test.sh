@@ -7,3 +7,5 @@ scripts/setup.sh
 scripts/build.sh
 ctest --test-dir build --output-on-failure -j2
 scripts/trixie.sh
+# Packages: the 3.4 zip and the 4.3 extension, each installed into its Blender and its operator run once.
+scripts/package.sh

@@ -32,6 +32,10 @@ py::dict curve_to_dict(const Curve& c) {
   d["edges"] = edges;
   d["edge_t"] = edge_t;
   d["closed"] = c.closed;
+  d["length"] = curve_length(c);  // e.g. a constriction's perimeter
+  Vec3 centroid = Vec3::Zero();
+  for (const auto& p : c.points) centroid += p.xyz;
+  d["centroid"] = std::vector<double>{centroid(0) / k, centroid(1) / k, centroid(2) / k};
   d["segments"] = py::make_tuple(c.label_a, c.label_b);
   return d;
 }
@@ -205,7 +209,8 @@ scheme: 'explicit' (default) or 'semi_implicit'. divergence: 'weak' (default, P1
 segmentations only). progress(fraction, curves) is called every reinitialisation period; returning False cancels
 and raises Cancelled. The GIL is released while the flow runs.
 Returns a dict: face_labels (m,), vertex_labels (n,), curves (list of dicts: points (k,3), faces (k,),
-barycentric (k,3), edges (k,) (-1 inside a face: a junction), edge_t (k,), closed, segments (a, b)),
+barycentric (k,3), edges (k,) (-1 inside a face: a junction), edge_t (k,), closed, segments (a, b), length,
+centroid (the mean of its points: with criterion='constriction', where and how wide the constriction is)),
 indicator (n,), report (dict).)doc");
 }
 

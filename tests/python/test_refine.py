@@ -25,6 +25,9 @@ def test_outputs_have_documented_shapes_and_lie_on_faces():
     assert len(out["curves"]) == 1
     curve = out["curves"][0]
     assert curve["closed"] and curve["segments"] == (0, 1)
+    closing = np.vstack([curve["points"], curve["points"][:1]])
+    assert curve["length"] == pytest.approx(np.linalg.norm(np.diff(closing, axis=0), axis=1).sum(), rel=1e-12)
+    np.testing.assert_allclose(curve["centroid"], curve["points"].mean(axis=0), atol=1e-12)
     k = len(curve["points"])
     assert curve["faces"].shape == (k,) and curve["barycentric"].shape == (k, 3)
     # Every point is the barycentric combination of its face's corners (tolerance: rounding, 1e-12).
