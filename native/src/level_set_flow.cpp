@@ -341,13 +341,13 @@ void LevelSetFlow::evolve(Band& band) {
     bool ok = true;
     for (int k = 0; k < substeps && ok; ++k) {
       ok = advance(band, dt_ / substeps);
-      if (ok) band.phi.head(band.updated_rows) = update_;
+      if (ok) band.phi.head(band.updated_rows) = band.work.update;
     }
     ++solver_retries_;
-    const Vector result = update_;
+    const Vector result = band.work.update;  // rare path (a stalled solve): allocation does not matter
     band.phi = start;
     if (ok) {
-      update_ = result;
+      band.work.update = result;
       return;
     }
   }
@@ -356,7 +356,7 @@ void LevelSetFlow::evolve(Band& band) {
 }
 
 // Eq. 4 (+ the balloon of Section 7.1): phi_t = |grad phi| div(g grad phi / |grad phi|) - nu g |grad phi|, one step
-// of length dt from band.phi into update_. False when the semi-implicit solve did not converge.
+// of length dt from band.phi into band.work.update. False when the semi-implicit solve did not converge.
 bool LevelSetFlow::advance(const Band& band, double dt) {
   const bool paper = options_.divergence == Divergence::Paper;
   const SparseMatrix& flux_op = paper ? band.G : band.flux;
@@ -364,46 +364,51 @@ bool LevelSetFlow::advance(const Band& band, double dt) {
   const auto points = band.flux_g.size();
   const double eps2 = options_.epsilon * options_.epsilon;
   const double nu = balloon_phase_[band.phase] ? options_.balloon : 0.0;
+  // Buffers live with the band: no allocation per step (Blender's jemalloc made per-step temporaries 8x slower).
+  Band::Work& w = band.work;
   // Data flow: phi -> gradient at the flux points -> weight = g / |grad| -> divergence of the weighted gradient,
   // times |grad phi| at the updated vertices (Eq. 4).
-  const Vector grad = flux_op * band.phi;
-  Vector weight(3 * points);
-  Vector norm(updated);
+  w.grad.noalias() = flux_op * band.phi;
+  w.weight.resize(3 * points);
+  w.norm.resize(updated);
   for (Eigen::Index p = 0; p < points; ++p) {
-    const double length = std::sqrt(grad.segment<3>(3 * p).squaredNorm() + eps2);
-    weight.segment<3>(3 * p).setConstant(band.flux_g(p) / length);
-    if (paper && p < updated) norm(p) = length;
+    const double length = std::sqrt(w.grad.segment<3>(3 * p).squaredNorm() + eps2);
+    w.weight.segment<3>(3 * p).setConstant(band.flux_g(p) / length);
+    if (paper && p < updated) w.norm(p) = length;
   }
   if (!paper) {
-    const Vector vertex_grad = band.G * band.phi;
-    for (int i = 0; i < updated; ++i) norm(i) = std::sqrt(vertex_grad.segment<3>(3 * i).squaredNorm() + eps2);
+    w.vertex_grad.noalias() = band.G * band.phi;
+    for (int i = 0; i < updated; ++i) w.norm(i) = std::sqrt(w.vertex_grad.segment<3>(3 * i).squaredNorm() + eps2);
   }
-  update_.resize(updated);
+  w.update.resize(updated);
   if (options_.scheme == Scheme::Explicit) {
-    const Vector div = band.divergence * weight.cwiseProduct(grad);
+    w.grad.array() *= w.weight.array();
+    w.div.noalias() = band.divergence * w.grad;
     for (int i = 0; i < updated; ++i)
-      update_(i) = band.phi(i) + dt * norm(i) * (div(i) - nu * g_(band.vertices[i]));
+      w.update(i) = band.phi(i) + dt * w.norm(i) * (w.div(i) - nu * g_(band.vertices[i]));
     return true;
   }
   // Linearised around phi^n: A = diag(norm) div diag(g / |grad|) grad, values beyond the updated rows held fixed,
   // so (I - dt A_uu) phi_u = phi_u^n + dt A_uf phi_f - dt nu g norm. Applied matrix-free.
-  Vector full = band.phi;  // values the solve holds fixed live in its tail
+  w.full = band.phi;  // values the solve holds fixed live in its tail
   auto apply_A = [&](const Vector& x_full, Vector& y) {
-    y = norm.cwiseProduct(band.divergence * weight.cwiseProduct(flux_op * x_full));
+    w.grad.noalias() = flux_op * x_full;
+    w.grad.array() *= w.weight.array();
+    y.noalias() = band.divergence * w.grad;
+    y.array() *= w.norm.array();
   };
-  full.head(updated).setZero();
-  Vector rhs;
-  apply_A(full, rhs);
-  rhs *= dt;
-  for (int i = 0; i < updated; ++i) rhs(i) += band.phi(i) - dt * nu * g_(band.vertices[i]) * norm(i);
-  full.tail(full.size() - updated).setZero();
+  w.full.head(updated).setZero();
+  apply_A(w.full, w.rhs);
+  w.rhs *= dt;
+  for (int i = 0; i < updated; ++i) w.rhs(i) += band.phi(i) - dt * nu * g_(band.vertices[i]) * w.norm(i);
+  w.full.tail(w.full.size() - updated).setZero();
   auto apply_M = [&](const Vector& x, Vector& y) {
-    full.head(updated) = x;
-    apply_A(full, y);
+    w.full.head(updated) = x;
+    apply_A(w.full, y);
     y = x - dt * y;
   };
   // diag(A)_ii = norm_i sum_k div(i, k) weight_k grad(k, i); rows are sorted, so grad(k, i) is a binary search.
-  Vector inverse_diagonal(updated);
+  w.inverse_diagonal.resize(updated);
   for (int i = 0; i < updated; ++i) {
     double a = 0;
     for (SparseMatrix::InnerIterator it(band.divergence, i); it; ++it) {
@@ -411,14 +416,14 @@ bool LevelSetFlow::advance(const Band& band, double dt) {
       const int* begin = flux_op.innerIndexPtr() + flux_op.outerIndexPtr()[k];
       const int* end = flux_op.innerIndexPtr() + flux_op.outerIndexPtr()[k + 1];
       const int* found = std::lower_bound(begin, end, i);
-      if (found != end && *found == i) a += it.value() * weight(k) * flux_op.valuePtr()[found - flux_op.innerIndexPtr()];
+      if (found != end && *found == i) a += it.value() * w.weight(k) * flux_op.valuePtr()[found - flux_op.innerIndexPtr()];
     }
-    inverse_diagonal(i) = 1 / (1 - dt * norm(i) * a);
+    w.inverse_diagonal(i) = 1 / (1 - dt * w.norm(i) * a);
   }
-  update_ = band.phi.head(updated);
-  const SolveReport solve = bicgstab(apply_M, inverse_diagonal, rhs, update_, 1e-6, 300);
+  w.update = band.phi.head(updated);
+  const SolveReport solve = bicgstab(apply_M, w.inverse_diagonal, w.rhs, w.update, 1e-6, 300, w.solver);
   last_solver_iterations_ = std::max(last_solver_iterations_, solve.iterations);
-  return solve.converged && update_.allFinite();
+  return solve.converged && w.update.allFinite();
 }
 
 void LevelSetFlow::project() {
@@ -482,8 +487,8 @@ double LevelSetFlow::step() {
   for (auto& band : bands_) {
     evolve(band);
     for (int i = 0; i < band.updated_rows; ++i)
-      if (std::abs(band.phi(i)) < mean_edge_) motion = std::max(motion, std::abs(update_(i) - band.phi(i)));
-    band.phi.head(band.updated_rows) = update_;
+      if (std::abs(band.phi(i)) < mean_edge_) motion = std::max(motion, std::abs(band.work.update(i) - band.phi(i)));
+    band.phi.head(band.updated_rows) = band.work.update;
   }
   project();
   return motion;

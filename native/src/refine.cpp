@@ -199,6 +199,7 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
   label_components(t, initial_phases, components_before);
   std::vector<std::pair<int, double>> previous_crossings = crossings(extract());
   int quiet_periods = 0, period_steps = 0;
+  std::vector<int> vanished_at(num_phases, -1);  // step at which each phase was first seen empty
   report.reason = "step cap";
   for (int step = 1; step <= options.flow.max_steps; ++step) {
     const auto step_start = Clock::now();
@@ -226,6 +227,8 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
     quiet_periods = quiet ? quiet_periods + 1 : 0;
     previous_crossings = now_crossings;
     report.energy_history.push_back(energy);
+    for (int p = 0; p < num_phases; ++p)
+      if (flow.phase_size(p) == 0 && vanished_at[p] < 0) vanished_at[p] = step;
     if (options.progress &&
         !options.progress(static_cast<double>(step) / std::max(1, options.flow.max_steps), current))
       throw Cancelled();
@@ -300,7 +303,10 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
     }
     for (int p = 0; p < num_phases; ++p) {
       TopologyEvent event{"", label_of_phase[p], report.steps, components_before[p], components_after[p]};
-      if (components_before[p] > 0 && components_after[p] == 0) event.kind = "vanished";
+      if (components_before[p] > 0 && components_after[p] == 0) {
+        event.kind = "vanished";
+        if (vanished_at[p] >= 0) event.step = vanished_at[p];
+      }
       else if (components_after[p] > components_before[p]) event.kind = "split";
       else if (components_after[p] < components_before[p]) event.kind = "merged";
       if (!event.kind.empty()) report.events.push_back(event);

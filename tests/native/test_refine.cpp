@@ -210,6 +210,7 @@ TEST(Refine, SegmentVanishesCleanly) {
   ASSERT_EQ(r.report.events.size(), 1u);
   EXPECT_EQ(r.report.events[0].kind, "vanished");
   EXPECT_EQ(r.report.events[0].label, 1);
+  EXPECT_LT(r.report.events[0].step, r.report.steps) << "recorded when it vanished, before convergence was seen";
   EXPECT_TRUE(r.report.converged);
 
   options.flow.keep_segments = true;

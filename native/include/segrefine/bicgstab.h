@@ -15,11 +15,16 @@ struct SolveReport {
   bool converged = false;
 };
 
+// The solver's vectors, kept by the caller so that repeated solves allocate nothing.
+struct BicgstabWorkspace {
+  Vector r, r0, p, v, s, t, y, z;
+};
+
 // Solves M x = b. apply(x, y) writes y = M x; inverse_diagonal approximates 1 / diag(M); x holds the initial guess
 // on entry and the solution on return. Stops at |b - M x| <= tolerance |b| or after max_iterations.
 template <typename Apply>
 SolveReport bicgstab(const Apply& apply, const Vector& inverse_diagonal, const Vector& b, Vector& x, double tolerance,
-                     int max_iterations) {
+                     int max_iterations, BicgstabWorkspace& w) {
   SolveReport report;
   const double b_norm = b.norm();
   if (b_norm == 0) {
@@ -28,9 +33,11 @@ SolveReport bicgstab(const Apply& apply, const Vector& inverse_diagonal, const V
     return report;
   }
   const Eigen::Index n = b.size();
-  Vector r(n), r0(n), p = Vector::Zero(n), v = Vector::Zero(n), s(n), t(n), y(n), z(n);
+  Vector &r = w.r, &r0 = w.r0, &p = w.p, &v = w.v, &s = w.s, &t = w.t, &y = w.y, &z = w.z;
+  p.setZero(n);
+  v.setZero(n);
   apply(x, r);
-  r = b - r;
+  r = b - r;  // in place: Eigen evaluates b - r element-wise without aliasing trouble
   r0 = r;
   double rho = 1, alpha = 1, omega = 1;
   for (report.iterations = 0; report.iterations < max_iterations; ++report.iterations) {
@@ -44,11 +51,11 @@ SolveReport bicgstab(const Apply& apply, const Vector& inverse_diagonal, const V
     const double beta = (rho_next / rho) * (alpha / omega);
     rho = rho_next;
     p = r + beta * (p - omega * v);
-    y = inverse_diagonal.cwiseProduct(p);
+    y.noalias() = inverse_diagonal.cwiseProduct(p);
     apply(y, v);
     alpha = rho / r0.dot(v);
     s = r - alpha * v;
-    z = inverse_diagonal.cwiseProduct(s);
+    z.noalias() = inverse_diagonal.cwiseProduct(s);
     apply(z, t);
     const double tt = t.squaredNorm();
     omega = tt > 0 ? t.dot(s) / tt : 0;

@@ -9,6 +9,7 @@
 
 #include <vector>
 
+#include "segrefine/bicgstab.h"
 #include "segrefine/fast_marching.h"
 #include "segrefine/operators.h"
 
@@ -77,6 +78,8 @@ class LevelSetFlow {
   bool band_exhausted() const { return band_exhausted_; }
 
   const IntVector& vertex_phases() const { return vertex_phases_; }
+  // Vertices currently in `phase`.
+  int phase_size(int phase) const { return phase_size_[phase]; }
   // Level-set value of `phase` at vertex v; far from the phase's boundary, -/+ the band's reach.
   double phi(int v, int phase) const;
   int num_phases() const { return num_phases_; }
@@ -110,6 +113,12 @@ class LevelSetFlow {
     // flux points to the updated rows (Paper: W_div of Eq. 10; Weak: -M^-1 P^T diag(area)); flux_g = g there.
     SparseMatrix G, flux, divergence;
     Vector flux_g;
+    // Per-step buffers, reused so that a step allocates nothing.
+    struct Work {
+      Vector grad, vertex_grad, weight, norm, div, update, full, rhs, inverse_diagonal;
+      BicgstabWorkspace solver;
+    };
+    mutable Work work;
     Vector phi, phi_at_reinitialise;
   };
 
@@ -151,7 +160,6 @@ class LevelSetFlow {
   Vector phi_scratch_, distance_scratch_;
   std::vector<int> touched_;
   FastMarchingWorkspace fmm_workspace_;
-  Vector update_;  // per-band new values (reused)
   std::vector<std::pair<int, int>> changed_;  // (vertex, new phase) found by a projection
   std::vector<int> phase_size_;               // vertices per phase (for keep_segments)
 };

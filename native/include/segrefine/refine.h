@@ -43,7 +43,7 @@ struct Cancelled : std::runtime_error {
 struct TopologyEvent {
   std::string kind;  // "vanished", "split" or "merged"
   int label = -1;
-  int step = 0;      // step at which it was observed (end of a reinitialisation period)
+  int step = 0;  // vanished: end of the period in which it was first seen empty; split/merged: the last step
   int components_before = 0, components_after = 0;
 };
 
