@@ -1,46 +1,62 @@
 """Refinement quality on the Princeton Segmentation Benchmark subset in ../shared/data/psb.
 
-    PYTHONPATH=build /usr/bin/python3 bench/psb_evaluate.py [--psb ../shared/data/psb] [--out docs] [--models N]
+    PYTHONPATH=build nice /usr/bin/python3 bench/psb_evaluate.py [--models N] [--max-steps 150] [--jobs 2]
+    PYTHONPATH=build /usr/bin/python3 bench/psb_evaluate.py --tables-only      # re-tabulate the cached runs
 
 For every model: refine each automatic segmentation (CGAL SDF k5 l0.26, l0.08, VSA) and human segmentation 0
-displaced (one side grown by 2 to 4 rings, varying along the boundary, so it is jagged); score before and after
-against all human segmentations of the model (Princeton metrics, mean over references), plus the curves themselves:
-the mean distance from the boundary to the nearest human cut, in mean edge lengths (face labels cannot see sub-face
-gains), boundary length and jaggedness (boundary length over the length of its 1-ring-smoothed version, minus 1).
-Writes docs/evaluation.md tables (per category and overall) and docs/img/psb_evaluation.png.
+displaced (at every boundary one side grown by 2 rings everywhere and by rings 3-4 in random faces, so it is jagged);
+score before and after against all human segmentations of the model (Princeton metrics, mean over references).
+Curves are scored too (face labels cannot see sub-face gains): mean distance from curve points to the nearest human
+cut, in mean edge lengths h, boundary length and jaggedness (length over the length after 3 passes of smoothing along
+the curve, minus 1). The "before" curves are those of the same engine run with max_steps=0 (the label boundary
+converted to level sets and back, through edge midpoints), so before and after use the same representation.
+Extra runs on every 4th model (10 of 38), input SDF l0.26: keep_segments=True, and the semi-implicit scheme at
+time_step = 0.25 h^2 and at its automatic step.
+Per-model results are cached in --cache; writes docs/evaluation_tables.md, docs/psb_evaluation.json and
+docs/img/psb_evaluation.png.
 """
 import argparse
-import collections
+import concurrent.futures
 import json
 import pathlib
 import sys
 import time
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 CATEGORIES = ["Human", "Cup", "Glasses", "Airplane", "Ant", "Chair", "Octopus", "Table", "Teddy", "Hand", "Plier",
               "Fish", "Bird", "Armadillo", "Bust", "Mech", "Bearing", "Vase", "FourLeg"]
 AUTOMATIC = ["CGAL_SDF_k5_l0.26", "CGAL_SDF_k5_l0.08", "CGAL_VSA_ByModel"]
+
+
+def category(model):
+    """PSB ids run 1-400 in blocks of 20 per category, with no models 261-280 (the README's (id - 1) // 20 holds
+    only up to 260)."""
+    block = (model - 1) // 20
+    return CATEGORIES[block - 1 if block > 13 else block]
+
+
+INPUTS = AUTOMATIC + ["human0_displaced"]
 METRICS = ["CD", "RI", "HD", "GCEf", "LCEf"]
 
 
-def face_adjacency(F):
-    """Pairs of faces sharing an edge (closed manifold meshes: every edge has two faces)."""
+def edges_and_faces(F):
+    """Each interior edge (vertex pair) with its two faces (closed manifold meshes: every edge has two faces)."""
     edges = np.sort(np.vstack([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
     faces = np.tile(np.arange(len(F)), 3)
     order = np.lexsort((edges[:, 1], edges[:, 0]))
     e, f = edges[order], faces[order]
     same = np.all(e[1:] == e[:-1], axis=1)
-    return np.column_stack([f[:-1][same], f[1:][same]])
+    return e[:-1][same], np.column_stack([f[:-1][same], f[1:][same]])
 
 
-def displace(F, labels, rng):
-    """Grows, at every boundary, the segment with the smaller label into its neighbour by 2 rings everywhere and
-    rings 3 and 4 only in random patches: a boundary displaced by 2-4 rings and jagged."""
-    pairs = face_adjacency(F)
+def displace(pairs, labels, rng):
+    """At every boundary the segment with the smaller label grows into its neighbour: 2 rings everywhere, rings 3
+    and 4 only into a random half of the faces, so the boundary is displaced by 2-4 rings and jagged."""
     out = labels.copy()
-    patch = rng.random(len(F)) < 0.5
+    patch = rng.random(len(labels)) < 0.5
     for ring in range(4):
         a, b = out[pairs[:, 0]], out[pairs[:, 1]]
         grow_into = np.concatenate([pairs[:, 1][a < b], pairs[:, 0][b < a]])
@@ -50,205 +66,234 @@ def displace(F, labels, rng):
     return out
 
 
-def cut_edges(F, labels):
-    pairs = face_adjacency(F)
-    cut = labels[pairs[:, 0]] != labels[pairs[:, 1]]
-    shared = []
-    for f, g in pairs[cut]:
-        common = np.intersect1d(F[f], F[g])
-        shared.append(common)
-    return np.array(shared, dtype=np.int64).reshape(-1, 2)
+def cut_tree(V, edges, pairs, labels, samples=8):
+    """KD-tree over points sampled densely along the cut edges of a labelling (error <= h / (2 samples))."""
+    cut = edges[labels[pairs[:, 0]] != labels[pairs[:, 1]]]
+    if len(cut) == 0:
+        return None
+    t = np.linspace(0, 1, samples + 1)[None, :, None]
+    pts = V[cut[:, 0]][:, None] * (1 - t) + V[cut[:, 1]][:, None] * t
+    return cKDTree(pts.reshape(-1, 3))
 
 
-def points_to_segments(points, A, B):
-    """Distance from each point to the nearest of the segments A[i]-B[i] (chunked brute force)."""
-    best = np.full(len(points), np.inf)
-    d = B - A
-    dd = np.maximum((d * d).sum(axis=1), 1e-300)
-    for start in range(0, len(points), 256):
-        p = points[start:start + 256, None, :]
-        t = np.clip(((p - A[None]) * d[None]).sum(axis=2) / dd[None], 0, 1)
-        q = A[None] + t[..., None] * d[None]
-        best[start:start + 256] = np.sqrt(((p - q) ** 2).sum(axis=2)).min(axis=1)
-    return best
-
-
-def polylines_from_labels(V, F, labels):
-    """The label boundary as edge segments (for curve scores of unrefined segmentations)."""
-    e = cut_edges(F, labels)
-    return V[e[:, 0]], V[e[:, 1]]
-
-
-def curve_segments(curves):
-    A, B = [], []
+def curve_measures(curves, trees, h):
+    """Distance of the curve points (vertices and segment midpoints) to the nearest human cut (mean over humans),
+    length and jaggedness, in mean edge lengths h."""
+    points, length, smooth_length = [], 0.0, 0.0
     for c in curves:
-        p = c["points"]
-        q = np.roll(p, -1, axis=0) if c["closed"] else p[1:]
-        A.append(p[:len(q)])
-        B.append(q)
-    if not A:
-        return np.zeros((0, 3)), np.zeros((0, 3))
-    return np.vstack(A), np.vstack(B)
-
-
-def jaggedness(A, B, V, F, labels=None, curves=None):
-    """Boundary length over the length after smoothing its points (each point averaged with its two
-    neighbours along the curve, 3 passes), minus 1: 0 for a straight or round boundary."""
-    length = np.linalg.norm(B - A, axis=1).sum()
-    if curves is not None:
-        smooth_length = 0.0
-        for c in curves:
-            p = c["points"].copy()
-            for _ in range(3):
-                if c["closed"]:
-                    p = (np.roll(p, 1, 0) + p + np.roll(p, -1, 0)) / 3
-                elif len(p) > 2:
-                    p[1:-1] = (p[:-2] + p[1:-1] + p[2:]) / 3
-            q = np.roll(p, -1, 0) if c["closed"] else p[1:]
-            smooth_length += np.linalg.norm(q - p[:len(q)], axis=1).sum()
-        return length / max(smooth_length, 1e-300) - 1
-    return np.nan
-
-
-def edge_boundary_as_curves(V, F, labels):
-    """Chains the label-boundary edges into polylines so they get the same jaggedness measure as refined curves."""
-    e = cut_edges(F, labels)
-    neighbours = collections.defaultdict(list)
-    for a, b in e:
-        neighbours[a].append(b)
-        neighbours[b].append(a)
-    used = set()
-    curves = []
-    for a, b in e:
-        key = (min(a, b), max(a, b))
-        if key in used:
-            continue
-        chain = [a, b]
-        used.add(key)
-        while True:
-            tail = chain[-1]
-            nxt = [w for w in neighbours[tail] if (min(tail, w), max(tail, w)) not in used]
-            if len(neighbours[tail]) != 2 or not nxt:
-                break
-            used.add((min(tail, nxt[0]), max(tail, nxt[0])))
-            chain.append(nxt[0])
-        closed = chain[-1] == chain[0]
-        if closed:
-            chain = chain[:-1]
-        curves.append({"points": V[np.array(chain)], "closed": closed})
-    return curves
+        p = np.asarray(c["points"])
+        q = np.roll(p, -1, 0)[:len(p)] if c["closed"] else p[1:]
+        p0 = p[:len(q)]
+        points += [p0, 0.5 * (p0 + q)]
+        length += np.linalg.norm(q - p0, axis=1).sum()
+        s = p.copy()
+        for _ in range(3):
+            if c["closed"]:
+                s = (np.roll(s, 1, 0) + s + np.roll(s, -1, 0)) / 3
+            elif len(s) > 2:
+                s[1:-1] = (s[:-2] + s[1:-1] + s[2:]) / 3
+        sq = np.roll(s, -1, 0) if c["closed"] else s[1:]
+        smooth_length += np.linalg.norm(sq - s[:len(sq)], axis=1).sum()
+    if not points or length == 0:
+        return {"dist": np.nan, "length": 0.0, "jagged": np.nan}
+    points = np.vstack(points)
+    dist = [tree.query(points)[0].mean() / h for tree in trees if tree is not None]
+    return {"dist": float(np.mean(dist)) if dist else np.nan, "length": float(length / h),
+            "jagged": float(length / max(smooth_length, 1e-300) - 1)}
 
 
 def scores(native, V, F, labels, truths):
     rows = [native.evaluate_segmentation(V, F, labels, t) for t in truths]
     out = {}
     for m in METRICS:
-        values = [r[m] for r in rows if not (m == "CD" and not r.get("CD_defined", True))]
+        values = [r[m] for r in rows if m != "CD" or r.get("CD_defined", True)]
         out[m] = float(np.mean(values)) if values else np.nan
     return out
 
 
-def curve_scores(V, F, truths, h, A, B):
-    """Mean distance (in mean edge lengths) from boundary points to the nearest human cut, mean over humans."""
-    if len(A) == 0:
-        return np.nan
-    points = np.vstack([A, 0.5 * (A + B)])
-    values = []
-    for t in truths:
-        e = cut_edges(F, t)
-        if len(e):
-            values.append(points_to_segments(points, V[e[:, 0]], V[e[:, 1]]).mean() / h)
-    return float(np.mean(values)) if values else np.nan
+def evaluate_model(native, psb, model, max_steps, scheme_model, scheme_only=False):
+    V, F = native.read_mesh(str(psb / "off" / f"{model}.off"))
+    edges, pairs = edges_and_faces(F)
+    h = float(np.linalg.norm(V[edges[:, 0]] - V[edges[:, 1]], axis=1).mean())
+    human_files = sorted((psb / "seg" / "Benchmark" / str(model)).glob("*.seg"),
+                         key=lambda p: int(p.stem.split("_")[1]))
+    truths = [np.loadtxt(p, dtype=np.int32) for p in human_files]
+    trees = [cut_tree(V, edges, pairs, t) for t in truths]
+    labels = {name: np.loadtxt(psb / "seg" / name / f"{model}.seg", dtype=np.int32) for name in AUTOMATIC}
+    labels["human0_displaced"] = displace(pairs, truths[0], np.random.default_rng(model))
+    runs = [(name, "explicit", {}) for name in (INPUTS[:1] if scheme_only else INPUTS)]
+    if scheme_model:
+        runs.append(("CGAL_SDF_k5_l0.26", "explicit keep_segments", {"keep_segments": True}))
+        runs.append(("CGAL_SDF_k5_l0.26", "semi_implicit dt=0.25h^2",
+                     {"scheme": "semi_implicit", "time_step": 0.25 * h * h}))
+        runs.append(("CGAL_SDF_k5_l0.26", "semi_implicit auto dt", {"scheme": "semi_implicit"}))
+    base = {}
+    records = []
+    for name, run, options in runs:
+        if name not in base:  # conversion only: the "before" curves, and what the conversion alone does to scores
+            out0 = native.refine(V, F, labels[name], max_steps=0)
+            base[name] = (curve_measures(out0["curves"], trees, h),
+                          scores(native, V, F, out0["face_labels"], truths)["CD"], len(np.unique(out0["face_labels"])))
+        start = time.perf_counter()
+        try:
+            out = native.refine(V, F, labels[name], max_steps=max_steps, **options)
+        except RuntimeError as error:
+            print(f"{model:4d} {name:18s} {run:26s} FAILED: {error}", flush=True)
+            records.append({"model": model, "input": name, "run": run,
+                            "faces": len(F), "error": str(error)})
+            continue
+        seconds = time.perf_counter() - start
+        report = out["report"]
+        kinds = [e["kind"] for e in report["events"]]
+        before_curves, cd_converted, segments_converted = base[name]
+        after_curves = curve_measures(out["curves"], trees, h)
+        rec = {
+            "model": model, "input": name, "run": run,
+            "faces": len(F), "seconds": seconds, "reinit_seconds": report["seconds"].get("reinitialise", np.nan),
+            "reinitialisations": report.get("reinitialisations"), "steps": report["steps"],
+            "converged": bool(report["converged"]), "reason": report.get("reason", ""),
+            "time_step_h2": report.get("time_step", np.nan) / h ** 2,
+            "energy_before": report["energy_before"], "energy_after": report["energy_after"],
+            "segments_before": int(len(np.unique(labels[name]))),
+            "segments_after": int(len(np.unique(out["face_labels"]))),
+            "vertex_segments_after": int(len(np.unique(out["vertex_labels"]))),
+            "segments_converted": int(segments_converted), "vanished": kinds.count("vanished"), "events": {k: kinds.count(k) for k in set(kinds)},
+            "before": scores(native, V, F, labels[name], truths), "CD_converted": cd_converted,
+            "after": scores(native, V, F, out["face_labels"], truths),
+            "curve_before": before_curves, "curve_after": after_curves,
+        }
+        records.append(rec)
+        print(f"{model:4d} {name:18s} {run:26s} {len(F):6d} f {seconds:6.1f} s {rec['steps']:4d} st "
+              f"{'conv' if rec['converged'] else 'cap '} CD {rec['before']['CD']:.3f} -> {rec['after']['CD']:.3f} "
+              f"dist {before_curves['dist']:.2f} -> {after_curves['dist']:.2f} h  jag {before_curves['jagged']:.3f}"
+              f" -> {after_curves['jagged']:.3f}  seg {rec['segments_before']} -> {rec['segments_after']}",
+              flush=True)
+    return records
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--psb", default=str(ROOT.parent / "shared" / "data" / "psb"))
     parser.add_argument("--out", default=str(ROOT / "docs"))
-    parser.add_argument("--build", default=str(ROOT / "build"))
+    parser.add_argument("--cache", default="/tmp/psb_evaluate")
     parser.add_argument("--models", type=int, default=0, help="only the first N models (0 = all)")
-    parser.add_argument("--max-steps", type=int, default=1000)
+    parser.add_argument("--max-steps", type=int, default=150)
+    parser.add_argument("--jobs", type=int, default=2, help="models refined concurrently (the GIL is released)")
+    parser.add_argument("--tables-only", action="store_true", help="only tabulate the cached results")
+    parser.add_argument("--scheme-only", action="store_true",
+                        help="only the runs on SDF l0.26 of every 4th model (explicit, keep_segments, semi-implicit)")
+    parser.add_argument("--rerun", action="store_true", help="refine again the models already in the cache")
     args = parser.parse_args()
-    sys.path.insert(0, args.build)
-    import _segrefine as native
-
     psb = pathlib.Path(args.psb)
+    cache = pathlib.Path(args.cache)
+    cache.mkdir(parents=True, exist_ok=True)
     ids = [int(x) for x in (psb / "ids.txt").read_text().split()]
     if args.models:
         ids = ids[:args.models]
-    rng = np.random.default_rng(7)
-    records = []
-    for model in ids:
-        V, F = native.read_mesh(str(psb / "off" / f"{model}.off"))
-        h = float(np.mean(np.linalg.norm(V[F[:, [1, 2, 0]]] - V[F], axis=2)))
-        human_files = sorted((psb / "seg" / "Benchmark" / str(model)).glob("*.seg"),
-                             key=lambda p: int(p.stem.split("_")[1]))
-        truths = [np.loadtxt(p, dtype=np.int32) for p in human_files]
-        cases = [(name, np.loadtxt(psb / "seg" / name / f"{model}.seg", dtype=np.int32)) for name in AUTOMATIC]
-        cases.append(("human0_displaced", displace(F, truths[0], rng)))
-        for name, labels in cases:
-            start = time.perf_counter()
-            out = native.refine(V, F, labels, max_steps=args.max_steps)
-            seconds = time.perf_counter() - start
-            before_curves = edge_boundary_as_curves(V, F, labels)
-            A0, B0 = curve_segments(before_curves)
-            A1, B1 = curve_segments(out["curves"])
-            rec = {
-                "model": model, "category": CATEGORIES[(model - 1) // 20], "input": name, "faces": len(F),
-                "seconds": seconds, "steps": out["report"]["steps"], "converged": out["report"]["converged"],
-                "segments_before": len(np.unique(labels)), "segments_after": len(np.unique(out["face_labels"])),
-                "before": scores(native, V, F, labels, truths),
-                "after": scores(native, V, F, out["face_labels"], truths),
-                "curve_distance_before": curve_scores(V, F, truths, h, A0, B0),
-                "curve_distance_after": curve_scores(V, F, truths, h, A1, B1),
-                "length_before": float(np.linalg.norm(B0 - A0, axis=1).sum() / h),
-                "length_after": float(np.linalg.norm(B1 - A1, axis=1).sum() / h),
-                "jagged_before": jaggedness(A0, B0, V, F, curves=before_curves),
-                "jagged_after": jaggedness(A1, B1, V, F, curves=out["curves"]),
-            }
-            records.append(rec)
-            print(f"{model:4d} {name:20s} {len(F):6d} faces {seconds:6.2f} s  CD {rec['before']['CD']:.3f} -> "
-                  f"{rec['after']['CD']:.3f}  curve dist {rec['curve_distance_before']:.2f} -> "
-                  f"{rec['curve_distance_after']:.2f} h  jagged {rec['jagged_before']:.3f} -> "
-                  f"{rec['jagged_after']:.3f}  segments {rec['segments_before']} -> {rec['segments_after']}",
-                  flush=True)
+    if not args.tables_only:
+        import _segrefine as native
+
+        def one(i_model):
+            i, model = i_model
+            if (cache / f"{model}.json").exists() and not args.rerun:
+                return
+            if args.scheme_only and i % 4:
+                return
+            records = evaluate_model(native, psb, model, args.max_steps, i % 4 == 0, args.scheme_only)
+            (cache / f"{model}.json").write_text(json.dumps(records))
+        start = time.perf_counter()
+        with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
+            list(pool.map(one, enumerate(ids)))
+        print(f"total {time.perf_counter() - start:.0f} s wall", flush=True)
+    records = [r for m in ids if (cache / f"{m}.json").exists() for r in json.loads((cache / f"{m}.json").read_text())]
+    failed = [r for r in records if "error" in r]
+    records = [r for r in records if "error" not in r]
     out_dir = pathlib.Path(args.out)
     (out_dir / "img").mkdir(parents=True, exist_ok=True)
-    (out_dir / "psb_evaluation.json").write_text(json.dumps(records, indent=1))
-    write_tables(records, out_dir, " ".join(sys.argv))
+    (out_dir / "psb_evaluation.json").write_text(
+        "[\n" + ",\n".join(json.dumps(round_floats(r)) for r in records) + "\n]\n")
+    write_tables(records, failed, out_dir, len({r["model"] for r in records}))
     plot(records, out_dir / "img" / "psb_evaluation.png")
 
 
+def round_floats(x):
+    if isinstance(x, float):
+        return round(x, 4)
+    if isinstance(x, dict):
+        return {k: round_floats(v) for k, v in x.items()}
+    return x
+
+
+def mean(rows, get):
+    vals = [get(r) for r in rows]
+    vals = [v for v in vals if v is not None and v == v]
+    return float(np.mean(vals)) if vals else np.nan
+
+
 def summarise(rows):
-    def mean(key, sub=None):
-        vals = [r[key][sub] if sub else r[key] for r in rows]
-        vals = [v for v in vals if v == v]
-        return np.mean(vals) if vals else np.nan
-    better = sum(1 for r in rows if r["after"]["CD"] < r["before"]["CD"])
-    return (f"{mean('before', 'CD'):.3f} | {mean('after', 'CD'):.3f} | {better}/{len(rows)} | "
-            f"{mean('before', 'RI'):.3f} | {mean('after', 'RI'):.3f} | {mean('before', 'HD'):.3f} | "
-            f"{mean('after', 'HD'):.3f} | {mean('curve_distance_before'):.2f} | {mean('curve_distance_after'):.2f} | "
-            f"{mean('length_before'):.0f} | {mean('length_after'):.0f} | {mean('jagged_before'):.3f} | "
-            f"{mean('jagged_after'):.3f} | {mean('seconds'):.2f}")
+    better = sum(r["after"]["CD"] < r["before"]["CD"] for r in rows)
+    worse = sum(r["after"]["CD"] > r["before"]["CD"] for r in rows)
+    cells = [f"{mean(rows, lambda r: r['before']['CD']):.3f}", f"{mean(rows, lambda r: r['CD_converted']):.3f}",
+             f"{mean(rows, lambda r: r['after']['CD']):.3f}", f"{better}/{worse}/{len(rows)}"]
+    for m in ["RI", "HD"]:
+        cells += [f"{mean(rows, lambda r: r['before'][m]):.3f}", f"{mean(rows, lambda r: r['after'][m]):.3f}"]
+    for k, fmt in [("dist", "{:.2f}"), ("length", "{:.0f}"), ("jagged", "{:.3f}")]:
+        cells += [fmt.format(mean(rows, lambda r: r["curve_before"][k])),
+                  fmt.format(mean(rows, lambda r: r["curve_after"][k]))]
+    cells += [str(sum(r["segments_before"] for r in rows)), str(sum(r["segments_converted"] for r in rows)),
+              str(sum(r["segments_after"] for r in rows)), str(sum(r["vertex_segments_after"] for r in rows)),
+              f"{sum(not r['converged'] for r in rows)}/{len(rows)}", f"{mean(rows, lambda r: r['seconds']):.1f}"]
+    return " | ".join(cells)
 
 
-HEADER = ("| | CD before | CD after | CD better | RI before | RI after | HD before | HD after | curve dist before (h) "
-          "| curve dist after (h) | length before (h) | length after (h) | jagged before | jagged after | s |\n"
-          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n")
+HEADER = ("| | CD in | CD conv. only | CD out | CD better/worse/n | RI in | RI out | HD in | HD out | dist before (h) "
+          "| dist after (h) | length before (h) | length after (h) | jagged before | jagged after | segments in "
+          "| segments conv. only | segments out | vertex segments out | step cap | s/run |\n|" + "---|" * 21 + "\n")
 
 
-def write_tables(records, out_dir, command):
-    lines = ["# Evaluation on the Princeton Segmentation Benchmark subset\n",
-             f"Produced by `{command}` (38 models, 2 per category; scores are means over all human segmentations of "
-             "a model, lower is better; h = mean edge length).\n"]
-    for name in sorted({r["input"] for r in records}):
-        rows = [r for r in records if r["input"] == name]
-        lines.append(f"\n## Input: {name}\n\n" + HEADER)
+def write_tables(records, failed, out_dir, n_models):
+    lines = ["# PSB evaluation tables\n\n",
+             f"Generated by `bench/psb_evaluate.py` ({n_models} models; see evaluation.md for the command and the "
+             "discussion). Scores are means over models of the mean over all human segmentations of the model; lower "
+             "is better. CD in: the input labels; CD conv. only: the labels after max_steps=0 (level sets built "
+             "and converted back, no flow); CD out: after refinement. better/worse/n: models whose CD decreased / "
+             "increased. dist: mean distance of curve points to the nearest human cut; length: total boundary "
+             "length; both in mean edge lengths h. Before-curves are the max_steps=0 curves. segments: summed over "
+             "models (faces; vertex segments counts the labels left on vertices, where keep_segments acts). step cap: runs that stopped at the step cap instead of converging.\n"]
+    kinds = sorted({(r["input"], r["run"]) for r in records}, key=lambda k: (INPUTS.index(k[0]), k[1]))
+    lines.append("\n## Overall\n\n" + HEADER.replace("| |", "| input, run |", 1))
+    for name, run in kinds:
+        rows = [r for r in records if (r["input"], r["run"]) == (name, run)]
+        lines.append(f"| {name}, {run} ({len(rows)} models) | {summarise(rows)} |\n")
+    for name, run in kinds:
+        rows = [r for r in records if (r["input"], r["run"]) == (name, run)]
+        if len({category(r["model"]) for r in rows}) < 2:
+            continue
+        lines.append(f"\n## {name}, {run}: per category\n\n" + HEADER)
         for cat in CATEGORIES:
-            sub = [r for r in rows if r["category"] == cat]
+            sub = [r for r in rows if category(r["model"]) == cat]
             if sub:
                 lines.append(f"| {cat} | {summarise(sub)} |\n")
         lines.append(f"| **all** | {summarise(rows)} |\n")
+    scheme_models = {r["model"] for r in records if r["run"].startswith("semi")}
+    if scheme_models:
+        lines.append(f"\n## Schemes on the same {len(scheme_models)} models (input CGAL_SDF_k5_l0.26)\n\n"
+                     "| run | dt (h^2) | CD in | CD out | CD better/worse | steps | step cap | s/run | reinit s/run "
+                     "| segments out |\n|---|---|---|---|---|---|---|---|---|---|\n")
+        for run in ["explicit", "explicit keep_segments", "semi_implicit dt=0.25h^2", "semi_implicit auto dt"]:
+            rows = [r for r in records if r["model"] in scheme_models and r["run"] == run
+                    and r["input"] == "CGAL_SDF_k5_l0.26"]
+            if rows:
+                lines.append(
+                    f"| {run} | {mean(rows, lambda r: r['time_step_h2']):.3f} | "
+                    f"{mean(rows, lambda r: r['before']['CD']):.3f} | {mean(rows, lambda r: r['after']['CD']):.3f} | "
+                    f"{sum(r['after']['CD'] < r['before']['CD'] for r in rows)}/"
+                    f"{sum(r['after']['CD'] > r['before']['CD'] for r in rows)} | "
+                    f"{mean(rows, lambda r: r['steps']):.0f} | {sum(not r['converged'] for r in rows)}/{len(rows)} | "
+                    f"{mean(rows, lambda r: r['seconds']):.1f} | {mean(rows, lambda r: r['reinit_seconds']):.1f} | "
+                    f"{sum(r['segments_after'] for r in rows)} |\n")
+    for r in failed:
+        lines.append(f"\nFailed: model {r['model']}, {r['input']}, {r['run']}: {r['error']}\n")
     (out_dir / "evaluation_tables.md").write_text("".join(lines))
 
 
@@ -256,22 +301,32 @@ def plot(records, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    inputs = sorted({r["input"] for r in records})
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
-    for name in inputs:
-        rows = [r for r in records if r["input"] == name]
-        axes[0].scatter([r["before"]["CD"] for r in rows], [r["after"]["CD"] for r in rows], s=12, label=name)
-        axes[1].scatter([r["curve_distance_before"] for r in rows], [r["curve_distance_after"] for r in rows], s=12,
+    fig, axes = plt.subplots(1, 3, figsize=(16, 5))
+    main_runs = [r for r in records if r["run"] == "explicit"]
+    for name in INPUTS:
+        rows = [r for r in main_runs if r["input"] == name]
+        if not rows:
+            continue
+        axes[0].scatter([r["before"]["CD"] for r in rows], [r["after"]["CD"] for r in rows], s=14, label=name)
+        axes[1].scatter([r["curve_before"]["dist"] for r in rows], [r["curve_after"]["dist"] for r in rows], s=14,
                         label=name)
-    for ax, title in zip(axes, ["Cut Discrepancy", "curve distance to nearest human cut (edge lengths)"]):
+        axes[2].scatter([r["faces"] for r in rows], [r["seconds"] for r in rows], s=14, label=name)
+    for ax, title in zip(axes[:2], ["Cut Discrepancy vs all humans", "curve distance to nearest human cut (h)"]):
         lim = max(ax.get_xlim()[1], ax.get_ylim()[1])
         ax.plot([0, lim], [0, lim], "k--", lw=0.8)
+        ax.set_xlim(0, lim)
+        ax.set_ylim(0, lim)
         ax.set_xlabel("before refinement")
         ax.set_ylabel("after refinement")
-        ax.set_title(title + " (below the diagonal = better)")
-        ax.legend(fontsize=7)
+        ax.set_title(title + "\n(below the diagonal = better)")
+    axes[2].set_xlabel("faces")
+    axes[2].set_ylabel("seconds per refinement (shared machine)")
+    steps = max((r["steps"] for r in main_runs), default=0)
+    axes[2].set_title(f"refinement time, explicit scheme, step cap {steps}")
+    for ax in axes:
+        ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=100)
 
 
 if __name__ == "__main__":
