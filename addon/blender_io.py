@@ -31,6 +31,8 @@ SEGMENTATION_SOURCES = (
     ("SELECTION", "Selected Faces", "The faces selected in edit mode, as a region"),
     ("VERTEX_GROUP", "Vertex Group", "A vertex group, as a region (faces whose vertices all weigh at least 0.5)"),
     ("COLOUR_REGIONS", "Colour Regions", "Regions of similar colour in the chosen colour source"),
+    ("CURVE", "Curve Region", "The region a closed curve object drawn on the surface encloses (the smaller side), "
+     "the rest unlabelled"),
 )
 COLOUR_SOURCES = (
     ("NONE", "None", "No colours"),
@@ -87,7 +89,7 @@ def _attribute_values(attribute, count):
 
 
 def read_face_labels(obj, source, attribute_name="", vertex_group="", colour_source="NONE", colour_attribute="",
-                     image=None):
+                     image=None, region_curve=None):
     """Per-polygon int32 labels of `obj` from `source` (one of SEGMENTATION_SOURCES); -1 = unlabelled."""
     mesh = obj.data
     count = len(mesh.polygons)
@@ -140,7 +142,51 @@ def read_face_labels(obj, source, attribute_name="", vertex_group="", colour_sou
             raise InputError("colour regions need a colour source (a colour attribute or an image)")
         face_colours = face_colours_from(obj, colours)
         return pipeline.labels_from_colours(face_colours)
+    if source == 'CURVE':
+        return curve_region_labels(obj, region_curve)
     raise InputError("unknown segmentation source %r" % source)
+
+
+def curve_loops(curve_object, matrix):
+    """Points (k, 3) of each spline of `curve_object`, mapped by `matrix` @ its world matrix: POLY and NURBS control
+    points as they are, Bezier segments sampled at the curve's resolution."""
+    from mathutils import Matrix, geometry
+    transform = Matrix(matrix) @ curve_object.matrix_world
+    loops = []
+    for spline in curve_object.data.splines:
+        if spline.type == 'BEZIER':
+            knots = list(spline.bezier_points)
+            segments = list(zip(knots, knots[1:] + knots[:1]))
+            points = []
+            for first, second in segments:
+                samples = geometry.interpolate_bezier(first.co, first.handle_right, second.handle_left, second.co,
+                                                      max(spline.resolution_u, 1) + 1)
+                points.extend(samples[:-1])
+            coordinates = [tuple(transform @ point) for point in points]
+        else:
+            coordinates = [tuple(transform @ point.co.xyz) for point in spline.points]
+        loops.append(np.asarray(coordinates, dtype=np.float64).reshape(-1, 3))
+    return loops
+
+
+def curve_region_labels(obj, curve_object):
+    """Per-polygon labels of the region(s) that the splines of `curve_object` enclose on `obj`: 0 inside, -1 outside.
+    Each spline is a closed loop (cyclic or not), mapped into obj's local space; several splines give the union."""
+    if curve_object is None:
+        raise InputError("choose a curve object that draws the region on the surface")
+    if curve_object.type != 'CURVE':
+        raise InputError("%r is a %s, not a curve object" % (curve_object.name, curve_object.type.lower()))
+    if len(curve_object.data.splines) == 0:
+        raise InputError("curve %r has no splines" % curve_object.name)
+    arrays = read_mesh(obj)
+    inside = np.zeros(len(arrays.F), dtype=bool)
+    for index, points in enumerate(curve_loops(curve_object, obj.matrix_world.inverted())):
+        try:
+            inside |= pipeline.region_from_polyline(arrays.V, arrays.F, points) == 0
+        except ValueError as error:
+            raise InputError("curve %r, spline %d: %s" % (curve_object.name, index, error)) from error
+    return pipeline.polygon_labels_from_triangles(np.where(inside, 0, -1), arrays.triangle_polygons,
+                                                  pipeline.triangle_areas(arrays.V, arrays.F), arrays.polygon_count)
 
 
 def vertex_group_weights(obj, group_index):

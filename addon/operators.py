@@ -32,7 +32,7 @@ class Job:
         self.corner_colours = colours.get("corner_colours") if colours else None
         self.polygon_labels = blender_io.read_face_labels(
             obj, settings["segmentation_source"], settings["attribute_name"], settings["vertex_group"],
-            settings["colour_source"], settings["colour_attribute"], settings["image"])
+            settings["colour_source"], settings["colour_attribute"], settings["image"], settings.get("region_curve"))
         self.options = properties.refine_options(settings)
         self.thickness = settings["curve_thickness"]
         self.result = None

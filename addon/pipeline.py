@@ -139,7 +139,8 @@ def check_segmentation(triangle_labels, options):
     labelled = triangle_labels[triangle_labels >= 0]
     if labelled.size == 0:
         raise ValueError("no face is labelled: the chosen segmentation source is empty on this mesh")
-    if np.unique(labelled).size < 2:
+    if np.unique(labelled).size < 2 and labelled.size == triangle_labels.size:
+        # One labelled region with the rest unlabelled (a curve region) has a boundary; one label everywhere has none.
         raise ValueError("the segmentation has a single segment: a boundary needs at least two (for a region, "
                          "select or assign only part of the mesh)")
 
@@ -162,6 +163,120 @@ def polygon_labels_from_triangles(triangle_labels, triangle_polygons, triangle_a
 
 def triangle_areas(V, F):
     return 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]), axis=1)
+
+
+# Regions from closed polylines --------------------------------------------------------------------------------------
+
+def mesh_edges(F):
+    """(edges (e, 2) sorted vertex pairs, triangle_edges (m, 3) the edge index of each triangle side v[i] -> v[i+1])."""
+    F = np.asarray(F, dtype=np.int64)
+    sides = np.sort(np.stack([F, np.roll(F, -1, axis=1)], axis=2).reshape(-1, 2), axis=1)
+    edges, inverse = np.unique(sides, axis=0, return_inverse=True)
+    return edges, inverse.reshape(-1, 3)
+
+
+def nearest_vertices(V, points, chunk=256):
+    """Index of the vertex nearest to each point (brute force in chunks: polylines have few points)."""
+    V = np.asarray(V, dtype=np.float64)
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    nearest = np.empty(len(points), dtype=np.int64)
+    for start in range(0, len(points), chunk):
+        block = points[start:start + chunk]
+        nearest[start:start + chunk] = np.argmin(((block[:, None, :] - V[None, :, :]) ** 2).sum(axis=2), axis=1)
+    return nearest
+
+
+def shortest_edge_path(adjacency, V, source, target):
+    """Vertices of a shortest path along mesh edges from `source` to `target` (Dijkstra, stops at the target)."""
+    import heapq
+    if source == target:
+        return [source]
+    distance = {source: 0.0}
+    previous = {}
+    heap = [(0.0, source)]
+    while heap:
+        d, vertex = heapq.heappop(heap)
+        if vertex == target:
+            break
+        if d > distance[vertex]:
+            continue
+        for other in adjacency[vertex]:
+            candidate = d + float(np.linalg.norm(V[other] - V[vertex]))
+            if candidate < distance.get(other, np.inf):
+                distance[other] = candidate
+                previous[other] = vertex
+                heapq.heappush(heap, (candidate, other))
+    if target not in distance:
+        raise ValueError("the polyline joins parts of the mesh that no edge path connects")
+    path = [target]
+    while path[-1] != source:
+        path.append(previous[path[-1]])
+    return path[::-1]
+
+
+def face_components(triangle_edges, cut, triangle_count):
+    """Connected components of triangles that share an edge not in `cut` (bool per edge): (m,) component ids."""
+    parent = np.arange(triangle_count)
+
+    def find(i):
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    owners = np.repeat(np.arange(triangle_count), 3)
+    order = np.argsort(triangle_edges.ravel(), kind="stable")
+    edge_ids = triangle_edges.ravel()[order]
+    owners = owners[order]
+    same = (edge_ids[1:] == edge_ids[:-1]) & ~cut[edge_ids[1:]]
+    for a, b in zip(owners[:-1][same].tolist(), owners[1:][same].tolist()):
+        root_a, root_b = find(a), find(b)
+        if root_a != root_b:
+            parent[max(root_a, root_b)] = min(root_a, root_b)
+    return np.array([find(i) for i in range(triangle_count)])
+
+
+def region_from_polyline(V, F, points):
+    """Per-triangle labels of the region a closed polyline encloses on the mesh (V, F): 0 inside, -1 outside.
+
+    Each point (on or near the surface; the loop closes from the last point to the first) snaps to its nearest
+    vertex; consecutive vertices are joined by shortest edge paths; the region is the smaller-area side of the
+    resulting closed edge loop (a flood fill of triangles that cross no loop edge). A loop that crosses itself may cut
+    the surface into more than two parts: all but the largest part that it borders are inside. ValueError for fewer
+    than 3 points (or distinct vertices), or a loop that does not separate the surface (e.g. around a torus's tube).
+    """
+    V = np.asarray(V, dtype=np.float64)
+    F = np.asarray(F, dtype=np.int64)
+    points = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    if len(points) < 3:
+        raise ValueError("a closed polyline needs at least 3 points, not %d" % len(points))
+    if not np.isfinite(points).all():
+        raise ValueError("the polyline has non-finite points")
+    snapped = nearest_vertices(V, points)
+    keep = snapped != np.roll(snapped, 1)
+    snapped = snapped[keep] if keep.any() else snapped[:1]
+    if len(np.unique(snapped)) < 3:
+        raise ValueError("the polyline snaps to fewer than 3 distinct vertices: draw it larger than the mesh's edges")
+    edges, triangle_edges = mesh_edges(F)
+    adjacency = [[] for _ in range(len(V))]
+    for a, b in edges.tolist():
+        adjacency[a].append(b)
+        adjacency[b].append(a)
+    loop = []
+    for source, target in zip(snapped.tolist(), np.roll(snapped, -1).tolist()):
+        loop.extend(shortest_edge_path(adjacency, V, source, target)[:-1])
+    loop = np.asarray(loop + loop[:1], dtype=np.int64)
+    pairs = np.sort(np.stack([loop[:-1], loop[1:]], axis=1), axis=1)
+    cut = np.zeros(len(edges), dtype=bool)
+    cut[np.searchsorted(edges[:, 0] * len(V) + edges[:, 1], pairs[:, 0] * len(V) + pairs[:, 1])] = True
+    components = face_components(triangle_edges, cut, len(F))
+    bordering = np.unique(components[cut[triangle_edges].any(axis=1)])
+    if len(bordering) < 2:
+        raise ValueError("the polyline does not separate the surface (its loop has the same faces on both sides)")
+    areas = np.bincount(components, weights=triangle_areas(V, F), minlength=len(F))
+    largest = bordering[np.argmax(areas[bordering])]
+    inside = np.isin(components, bordering) & (components != largest)
+    return np.where(inside, 0, -1).astype(np.int32)
 
 
 # The refine call ---------------------------------------------------------------------------------------------------

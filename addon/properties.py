@@ -30,6 +30,10 @@ class SegrefineSettings(bpy.types.PropertyGroup):
     colour_attribute: StringProperty(name="Colour Attribute", description="Colour attribute (point or face corner)")
     image: PointerProperty(name="Image", type=bpy.types.Image,
                            description="Image texture sampled through the active UV map")
+    region_curve: PointerProperty(
+        name="Curve", type=bpy.types.Object, poll=lambda self, obj: obj.type == 'CURVE',
+        description="A closed curve drawn on the surface; the region it encloses (the smaller side) is the initial "
+                    "region, the rest unlabelled (use the balloon to grow or shrink it)")
     criterion: EnumProperty(name="Criterion", description="What the boundaries are attracted to",
                             items=CRITERIA, default='CONCAVITY')
     scheme: EnumProperty(name="Scheme", description="Time stepping of the flow", items=SCHEMES,
@@ -61,7 +65,7 @@ class SegrefineSettings(bpy.types.PropertyGroup):
 SETTING_NAMES = ("segmentation_source", "attribute_name", "vertex_group", "colour_source", "colour_attribute",
                  "image", "criterion", "scheme", "band_rings", "reinit_interval", "max_steps", "gamma", "balloon",
                  "keep_segments", "all_selected", "curve_thickness", "live_preview", "auto_segments",
-                 "auto_smoothing")
+                 "auto_smoothing", "region_curve")
 
 
 def default_settings():
@@ -71,7 +75,7 @@ def default_settings():
             "band_rings": _defaults["band_rings"], "reinit_interval": _defaults["reinit_interval"],
             "max_steps": _defaults["max_steps"], "gamma": _defaults["gamma"], "balloon": _defaults["balloon"],
             "keep_segments": _defaults["keep_segments"], "all_selected": False, "curve_thickness": 0.15,
-            "live_preview": True, "auto_segments": 5, "auto_smoothing": 0.26}
+            "live_preview": True, "auto_segments": 5, "auto_smoothing": 0.26, "region_curve": None}
 
 
 def settings_dict(settings):

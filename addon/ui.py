@@ -35,6 +35,8 @@ class SEGREFINE_PT_main(SegrefinePanelMixin, bpy.types.Panel):
                 column.prop_search(settings, "vertex_group", obj, "vertex_groups", text="Group")
             else:
                 column.prop(settings, "vertex_group")
+        elif source == 'CURVE':
+            column.prop(settings, "region_curve")
         elif source == 'FACE_SETS' and bpy.app.version < (3, 5, 0):
             column.label(text="Face sets need Blender 3.5+", icon='ERROR')
         layout.operator("segrefine.auto_segment", icon='MOD_EXPLODE')
