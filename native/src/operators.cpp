@@ -77,6 +77,8 @@ DifferentialOperators build_operators(const Vertices& V, const Faces& F, const F
   ops.fits = local_fits(V, ops.topology, ops.normals, options);
   ops.gradient = gradient_operator(ops.fits);
   ops.divergence = divergence_operator(ops.fits, ops.normals);
+  // The per-fit weights now live in the two matrices: drop the copies (about 200 bytes per vertex).
+  for (auto& fit : ops.fits) fit.gradient.resize(3, 0);
   return ops;
 }
 

@@ -24,7 +24,8 @@ struct DifferentialOperators {
   SparseMatrix divergence;
 };
 
-// Validates (V, F) (see build_topology) and builds the operators.
+// Validates (V, F) (see build_topology) and builds the operators. The fits keep everything but their gradient
+// weights, which are released once assembled into `gradient` and `divergence`.
 DifferentialOperators build_operators(const Vertices& V, const Faces& F, const FitOptions& options = {});
 
 }  // namespace segrefine
