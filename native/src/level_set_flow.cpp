@@ -11,6 +11,13 @@
 #include <stdexcept>
 
 namespace segrefine {
+namespace {
+
+// Explicit Euler is stable for dt * lambda <= 2; vertices whose Gershgorin bound gives dt * bound above this (10%
+// margin) get their lumped mass scaled to bring it back.
+constexpr double kMassScaling = 1.8;
+
+}  // namespace
 
 LevelSetFlow::LevelSetFlow(const Vertices& V, const Faces& F, const DifferentialOperators& ops, const Vector& g,
                            const IntVector& vertex_phases, int num_phases, const FlowOptions& options,
@@ -57,8 +64,11 @@ LevelSetFlow::LevelSetFlow(const Vertices& V, const Faces& F, const Differential
   distance_scratch_ = Vector::Constant(n, INFINITY);
   row_bound_ = p1_row_bounds();
   dt_ = options.time_step > 0 ? options.time_step : automatic_time_step();
-  if (options.scheme == Scheme::Explicit && options.divergence == Divergence::Weak)
-    for (Eigen::Index v = 0; v < row_bound_.size(); ++v) mass_scaled_ += dt_ * row_bound_(v) > 1;
+  // Mass scaling changes how the stiffest vertices move on the way (not where the flow settles), so it only comes
+  // with the automatic step; a caller's time_step gets the plain dynamics and must be stable itself.
+  mass_scaling_ = options.scheme == Scheme::Explicit && options.divergence == Divergence::Weak && options.time_step == 0;
+  if (mass_scaling_)
+    for (Eigen::Index v = 0; v < row_bound_.size(); ++v) mass_scaled_ += dt_ * row_bound_(v) > kMassScaling;
   reinitialise();
 }
 
@@ -293,8 +303,8 @@ void LevelSetFlow::build_band(Band& band, const std::vector<int>& seeds) {
       const int v = band.vertices[i];
       double lumped = 0;
       for (int f : t.vertex_faces[v]) lumped += area[face_index_[f]] / 3;
-      // Selective mass scaling: a vertex too stiff for the explicit step (dt * bound > 1) gets a larger lumped mass.
-      if (options_.scheme == Scheme::Explicit) lumped *= std::max(1.0, dt_ * row_bound_(v));
+      // Selective mass scaling: a vertex too stiff for the explicit step gets a larger lumped mass.
+      if (mass_scaling_) lumped *= std::max(1.0, dt_ * row_bound_(v) / kMassScaling);
       for (int f : t.vertex_faces[v]) {
         const int k = face_index_[f];
         const int c = F_(f, 0) == v ? 0 : (F_(f, 1) == v ? 1 : 2);

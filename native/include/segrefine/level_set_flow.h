@@ -37,7 +37,8 @@ struct FlowOptions {
   // Time step; 0 = automatic, from dt_stable = 2 / lambda, lambda the 95th percentile over vertices of Gershgorin
   // bounds on the P1 Laplacian's eigenvalues. Explicit: the paper's rule (1/100 of the squared total curve length)
   // clamped to explicit_stability * dt_stable; the stiffer vertices (slivers) get their lumped mass scaled so that
-  // every vertex is stable: they move slower, the steady state is the same. Semi-implicit: semi_implicit_scale *
+  // every vertex is stable: they move slower, the steady state is the same. A given time_step is used as is, with no
+  // mass scaling (exact transients, e.g. curve-shortening rates; the step must then be stable). Semi-implicit: semi_implicit_scale *
   // dt_stable (stable at any step, but the linearised scheme moves strongly curved fronts too slowly and merges
   // fronts two edges apart at long steps).
   double time_step = 0;
@@ -147,6 +148,7 @@ class LevelSetFlow {
   int rebuilds_ = 0;
   Vector row_bound_;     // #V Gershgorin bounds of the P1 Laplacian (p1_row_bounds)
   int mass_scaled_ = 0;  // vertices whose lumped mass the explicit step scales up
+  bool mass_scaling_ = false;
   double dt_ = 0, mean_edge_ = 0, reach_ = 0;
   int last_solver_iterations_ = 0, solver_retries_ = 0;
 
