@@ -1,6 +1,6 @@
 """Refinement quality on the Princeton Segmentation Benchmark subset in ../shared/data/psb.
 
-    PYTHONPATH=build nice /usr/bin/python3 bench/psb_evaluate.py [--models N] [--max-steps 150] [--jobs 2]
+    PYTHONPATH=build nice /usr/bin/python3 bench/psb_evaluate.py [--models N] [--max-steps 1000] [--jobs 2]
     PYTHONPATH=build /usr/bin/python3 bench/psb_evaluate.py --tables-only      # re-tabulate the cached runs
 
 For every model: refine each automatic segmentation (CGAL SDF k5 l0.26, l0.08, VSA) and human segmentation 0
@@ -19,7 +19,6 @@ import argparse
 import concurrent.futures
 import json
 import pathlib
-import sys
 import time
 
 import numpy as np
@@ -111,7 +110,7 @@ def scores(native, V, F, labels, truths):
     return out
 
 
-def evaluate_model(native, psb, model, max_steps, scheme_model, scheme_only=False):
+def evaluate_model(native, psb, model, max_steps, scheme_model):
     V, F = native.read_mesh(str(psb / "off" / f"{model}.off"))
     edges, pairs = edges_and_faces(F)
     h = float(np.linalg.norm(V[edges[:, 0]] - V[edges[:, 1]], axis=1).mean())
@@ -121,7 +120,7 @@ def evaluate_model(native, psb, model, max_steps, scheme_model, scheme_only=Fals
     trees = [cut_tree(V, edges, pairs, t) for t in truths]
     labels = {name: np.loadtxt(psb / "seg" / name / f"{model}.seg", dtype=np.int32) for name in AUTOMATIC}
     labels["human0_displaced"] = displace(pairs, truths[0], np.random.default_rng(model))
-    runs = [(name, "explicit", {}) for name in (INPUTS[:1] if scheme_only else INPUTS)]
+    runs = [(name, "explicit", {}) for name in INPUTS]
     if scheme_model:
         runs.append(("CGAL_SDF_k5_l0.26", "explicit keep_segments", {"keep_segments": True}))
         runs.append(("CGAL_SDF_k5_l0.26", "semi_implicit dt=0.25h^2",
@@ -177,11 +176,9 @@ def main():
     parser.add_argument("--out", default=str(ROOT / "docs"))
     parser.add_argument("--cache", default="/tmp/psb_evaluate")
     parser.add_argument("--models", type=int, default=0, help="only the first N models (0 = all)")
-    parser.add_argument("--max-steps", type=int, default=150)
+    parser.add_argument("--max-steps", type=int, default=1000)
     parser.add_argument("--jobs", type=int, default=2, help="models refined concurrently (the GIL is released)")
     parser.add_argument("--tables-only", action="store_true", help="only tabulate the cached results")
-    parser.add_argument("--scheme-only", action="store_true",
-                        help="only the runs on SDF l0.26 of every 4th model (explicit, keep_segments, semi-implicit)")
     parser.add_argument("--rerun", action="store_true", help="refine again the models already in the cache")
     args = parser.parse_args()
     psb = pathlib.Path(args.psb)
@@ -197,9 +194,7 @@ def main():
             i, model = i_model
             if (cache / f"{model}.json").exists() and not args.rerun:
                 return
-            if args.scheme_only and i % 4:
-                return
-            records = evaluate_model(native, psb, model, args.max_steps, i % 4 == 0, args.scheme_only)
+            records = evaluate_model(native, psb, model, args.max_steps, i % 4 == 0)
             (cache / f"{model}.json").write_text(json.dumps(records))
         start = time.perf_counter()
         with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:
@@ -301,32 +296,39 @@ def plot(records, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(1, 3, figsize=(16, 5))
+    fig, axes = plt.subplots(1, 4, figsize=(20, 4.8))
     main_runs = [r for r in records if r["run"] == "explicit"]
+    steps = max((r["steps"] for r in main_runs), default=0)
     for name in INPUTS:
         rows = [r for r in main_runs if r["input"] == name]
-        if not rows:
-            continue
-        axes[0].scatter([r["before"]["CD"] for r in rows], [r["after"]["CD"] for r in rows], s=14, label=name)
-        axes[1].scatter([r["curve_before"]["dist"] for r in rows], [r["curve_after"]["dist"] for r in rows], s=14,
-                        label=name)
-        axes[2].scatter([r["faces"] for r in rows], [r["seconds"] for r in rows], s=14, label=name)
-    for ax, title in zip(axes[:2], ["Cut Discrepancy vs all humans", "curve distance to nearest human cut (h)"]):
-        lim = max(ax.get_xlim()[1], ax.get_ylim()[1])
-        ax.plot([0, lim], [0, lim], "k--", lw=0.8)
-        ax.set_xlim(0, lim)
-        ax.set_ylim(0, lim)
-        ax.set_xlabel("before refinement")
-        ax.set_ylabel("after refinement")
-        ax.set_title(title + "\n(below the diagonal = better)")
-    axes[2].set_xlabel("faces")
-    axes[2].set_ylabel("seconds per refinement (shared machine)")
-    steps = max((r["steps"] for r in main_runs), default=0)
-    axes[2].set_title(f"refinement time, explicit scheme, step cap {steps}")
+        if rows:
+            axes[0].scatter([r["before"]["CD"] for r in rows], [r["after"]["CD"] - r["before"]["CD"] for r in rows],
+                            s=14, label=name)
+            axes[1].scatter([r["curve_before"]["dist"] for r in rows],
+                            [r["curve_after"]["dist"] - r["curve_before"]["dist"] for r in rows], s=14, label=name)
+            axes[2].scatter([r["faces"] for r in rows], [r["seconds"] for r in rows], s=14, label=name)
+    scheme_models = sorted({r["model"] for r in records if r["run"].startswith("semi")})
+    for k, run in enumerate(["explicit", "explicit keep_segments", "semi_implicit auto dt",
+                             "semi_implicit dt=0.25h^2"]):
+        rows = [r for r in records if r["run"] == run and r["input"] == "CGAL_SDF_k5_l0.26"
+                and r["model"] in scheme_models and r["before"]["CD"] == r["before"]["CD"]]
+        axes[3].scatter([scheme_models.index(r["model"]) + 0.1 * (k - 1.5) for r in rows],
+                        [r["after"]["CD"] - r["before"]["CD"] for r in rows], s=16, label=run)
+    axes[3].set_xticks(range(len(scheme_models)), [str(m) for m in scheme_models])
+    axes[0].set(xlabel="CD before", ylabel="CD after - CD before", title=f"Cut Discrepancy change (explicit, "
+                f"{steps} steps; < 0 = better)")
+    axes[1].set(xlabel="distance before (h)", ylabel="after - before (h)",
+                title="curve distance to nearest human cut: change")
+    axes[2].set(xlabel="faces", ylabel="seconds per refinement (shared machine)", yscale="log",
+                title=f"refinement time, explicit, {steps} steps")
+    axes[3].set(xlabel="model id (undefined CD: one segment)", ylabel="CD after - CD before",
+                title="schemes, input SDF l0.26")
     for ax in axes:
-        ax.legend(fontsize=8)
+        if ax is not axes[2]:
+            ax.axhline(0, color="k", lw=0.8)
+        ax.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
+    fig.savefig(path, dpi=90)
 
 
 if __name__ == "__main__":
