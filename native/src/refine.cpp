@@ -295,7 +295,27 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
   } else {
     for (int v = 0; v < t.num_vertices; ++v) result.vertex_labels(v) = label_of_phase[phases(v)];
     result.face_labels.resize(t.num_faces);
-    for (int f = 0; f < t.num_faces; ++f) result.face_labels(f) = label_of_phase[face_phase_out(f)];
+    IntVector face_phases_final = face_phase_out;
+    if (options.flow.keep_segments) {
+      // A kept segment may be too small to win any face's area majority: give it the incident face where its phi
+      // is smallest (deepest inside), so it survives in the face labels too.
+      std::vector<char> has_face(num_phases, 0);
+      for (int f = 0; f < t.num_faces; ++f) has_face[face_phases_final(f)] = 1;
+      for (int v = 0; v < t.num_vertices; ++v) {
+        const int p = phases(v);
+        if (has_face[p]) continue;
+        int best = t.vertex_faces[v][0];
+        double best_phi = INFINITY;
+        for (int f : t.vertex_faces[v]) {
+          double sum = 0;
+          for (int k = 0; k < 3; ++k) sum += flow.phi(F(f, k), p);
+          if (sum < best_phi) best_phi = sum, best = f;
+        }
+        face_phases_final(best) = p;
+        has_face[p] = 1;
+      }
+    }
+    for (int f = 0; f < t.num_faces; ++f) result.face_labels(f) = label_of_phase[face_phases_final(f)];
     for (auto& c : curves.curves) {
       c.label_a = label_of_phase[c.label_a];
       c.label_b = label_of_phase[c.label_b];
@@ -311,6 +331,9 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
       else if (components_after[p] < components_before[p]) event.kind = "merged";
       if (!event.kind.empty()) report.events.push_back(event);
     }
+    // Segments too small to own a vertex (DESIGN.md note 8b) are gone before the flow starts: report them too.
+    for (int p = 0; p < num_phases; ++p)
+      if (components_before[p] == 0) report.events.push_back({"vanished", label_of_phase[p], 0, 0, 0});
   }
   report.energy_after = curve_energy(curves, F, g);
   report.curve_count = static_cast<int>(curves.curves.size());

@@ -216,7 +216,19 @@ TEST(Refine, SegmentVanishesCleanly) {
   options.flow.keep_segments = true;
   const RefineResult kept = refine(m.V, m.F, labels, options);
   EXPECT_GE((kept.vertex_labels.array() == 1).count(), 1);
+  EXPECT_GE((kept.face_labels.array() == 1).count(), 1) << "kept in the face labels too";
   EXPECT_TRUE(kept.report.events.empty());
+
+  // A segment of one face owns no vertex (each vertex takes its majority label): reported as vanished at step 0.
+  IntVector speck = IntVector::Zero(m.F.rows());
+  speck(m.F.rows() / 2 + 7) = 2;
+  RefineOptions short_run;
+  short_run.flow.max_steps = 1;
+  const RefineResult gone = refine(m.V, m.F, speck, short_run);
+  ASSERT_EQ(gone.report.events.size(), 1u);
+  EXPECT_EQ(gone.report.events[0].kind, "vanished");
+  EXPECT_EQ(gone.report.events[0].label, 2);
+  EXPECT_EQ(gone.report.events[0].step, 0);
 }
 
 // A dumbbell-shaped region splits into two (the paper's Fig. 5) and two nearby discs merge.

@@ -43,7 +43,9 @@ struct Cancelled : std::runtime_error {
 struct TopologyEvent {
   std::string kind;  // "vanished", "split" or "merged"
   int label = -1;
-  int step = 0;  // vanished: end of the period in which it was first seen empty; split/merged: the last step
+  // vanished: end of the period in which it was first seen empty, 0 for a segment too small to own a vertex
+  // (components_before = 0); split/merged: the last step
+  int step = 0;
   int components_before = 0, components_after = 0;
 };
 
