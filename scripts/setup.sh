@@ -4,7 +4,7 @@ set -euo pipefail
 packages=(
   blender pybind11-dev libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev
   python3-numpy python3-scipy python3-pytest python3-matplotlib
-  libgtest-dev libgmock-dev libbenchmark-dev cmake ninja-build g++ xvfb debootstrap
+  libgtest-dev libgmock-dev libbenchmark-dev cmake ninja-build g++ xvfb xauth debootstrap libgl1-mesa-dri
 )
 missing=()
 for p in "${packages[@]}"; do
@@ -15,7 +15,8 @@ if ((${#missing[@]})); then
   sudo_cmd=()
   [ "$(id -u)" -ne 0 ] && sudo_cmd=(sudo)
   "${sudo_cmd[@]}" apt-get update
-  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y --no-install-recommends "${missing[@]}"
+  # With recommends: Blender renders headless through Mesa, which comes in as a recommendation.
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y "${missing[@]}"
 else
   echo "setup: all Debian packages present"
 fi
