@@ -48,6 +48,16 @@ void expect_points_on_faces(const Vertices& V, const Faces& F, const ZeroLevelSe
     }
 }
 
+// Open tube z in [-1, 1], radius 1 - 0.5 exp(-z^2 / 0.18): its narrowest circle (radius 0.5) is at z = 0.
+constexpr int kNeckRings = 60;
+constexpr double kNeckRingSpacing = 2.0 / kNeckRings;
+test_meshes::Mesh neck_tube() {
+  return flow_meshes::revolution(48, kNeckRings, [](double s) {
+    const double z = 2 * s - 1;
+    return Eigen::Vector2d(1.0 - 0.5 * std::exp(-z * z / 0.18), z);
+  });
+}
+
 test_meshes::Mesh square_grid(int n, double half) {
   auto m = test_meshes::grid(n, n);
   m.V.leftCols(2) = (m.V.leftCols(2).array() * 2 * half - half).matrix();
@@ -88,12 +98,8 @@ TEST(Refine, CircleShrinksAsCurveShorteningPredicts) {
 
 // A loop on a tube with a neck settles at the narrowest circumference (g = 1).
 TEST(Refine, LoopSettlesAtTheNeck) {
-  const int rings = 60;
-  const auto m = flow_meshes::revolution(48, rings, [](double s) {
-    const double z = 2 * s - 1;
-    return Eigen::Vector2d(1.0 - 0.5 * std::exp(-z * z / 0.18), z);
-  });
-  const double h = 2.0 / rings;
+  const auto m = neck_tube();
+  const double h = kNeckRingSpacing;
   const IntVector labels = label_faces(m, [](const Vec3& c) { return c.z() < 0.45 ? 0 : 1; });
   RefineOptions options;
   options.criterion = Criterion::Constriction;
@@ -271,12 +277,8 @@ TEST(Refine, SplitAndMerge) {
 }
 
 TEST(Refine, DeterministicAndSchemesAgree) {
-  const int rings = 60;
-  const auto m = flow_meshes::revolution(48, rings, [](double s) {
-    const double z = 2 * s - 1;
-    return Eigen::Vector2d(1.0 - 0.5 * std::exp(-z * z / 0.18), z);
-  });
-  const double h = 2.0 / rings;
+  const auto m = neck_tube();
+  const double h = kNeckRingSpacing;
   const IntVector labels = label_faces(m, [](const Vec3& c) { return c.z() < 0.3 ? 0 : 1; });
   RefineOptions options;
   options.criterion = Criterion::Constriction;
