@@ -345,15 +345,9 @@ def refine_mesh(mesh, polygon_labels, options=None, vertex_colours=None, corner_
     if options["criterion"] == "colour" and vertex_colours is None and corner_colours is None:
         raise ValueError("the colour criterion needs colours: choose a colour attribute or an image texture")
     refine = native.require("refine")
-    # Options at their defaults are left out, so that a core without an optional feature still runs the rest.
+    # Options at their defaults are left to the core, which has the same defaults.
     kwargs = {name: value for name, value in options.items() if value != OPTION_SPECS[name][1]}
-    for name in kwargs:
-        if not accepts(refine, name):
-            raise ValueError("this build of the core has no option %s yet; leave it at %r"
-                             % (name, OPTION_SPECS[name][1]))
     if options["criterion"] == "colour":
-        if not accepts(refine, "vertex_colours"):
-            raise ValueError("this build of the core has no colour criterion yet (refine() takes no colours)")
         if vertex_colours is not None:
             kwargs["vertex_colours"] = np.ascontiguousarray(vertex_colours, dtype=np.float64)
         if corner_colours is not None:
@@ -371,14 +365,6 @@ def refine_mesh(mesh, polygon_labels, options=None, vertex_colours=None, corner_
     return RefineResult(polygon_labels=user_values(polygon_result, values),
                         vertex_labels=user_values(vertex_labels, values),
                         curves=clean_curves(result["curves"]), report=report, label_values=values)
-
-
-def accepts(function, name):
-    """Whether `function` (Python, or pybind11 with its signature in the docstring) takes the keyword `name`."""
-    defaults = getattr(function, "__kwdefaults__", None)
-    if defaults is not None:
-        return name in defaults
-    return (name + ":") in (function.__doc__ or "") or (name + "=") in (function.__doc__ or "")
 
 
 def user_values(compact, values):
