@@ -6,17 +6,11 @@
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
-#include <unordered_map>
 
 namespace segrefine {
 namespace {
 
 [[noreturn]] void reject(const std::string& message) { throw std::invalid_argument(message); }
-
-std::uint64_t edge_key(int a, int b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b);
-}
 
 void check_geometry(const Vertices& V, const Faces& F) {
   if (V.rows() == 0) reject("mesh has no vertices");
@@ -51,28 +45,36 @@ void check_geometry(const Vertices& V, const Faces& F) {
   }
 }
 
+// Scratch buffers of check_vertex_fan, reused across vertices.
+struct FanScratch {
+  std::vector<std::array<int, 2>> spokes;
+  std::vector<int> parent;
+};
+
 // Faces around v must be one fan: connected through edges incident to v.
-void check_vertex_fan(const MeshTopology& t, const Faces& F, int v) {
-  const auto& faces = t.vertex_faces[v];
+void check_vertex_fan(const MeshTopology& t, const Faces& F, int v, FanScratch& scratch) {
+  const IndexRange faces = t.vertex_faces[v];
   if (faces.empty()) {
     std::ostringstream s;
     s << "vertex " << v << " is not used by any face";
     reject(s.str());
   }
-  std::vector<int> parent(faces.size());
+  // (other vertex, position of the face in the fan), sorted: faces sharing an edge at v become neighbours.
+  auto& spokes = scratch.spokes;
+  spokes.clear();
+  for (size_t i = 0; i < faces.size(); ++i)
+    for (int k = 0; k < 3; ++k)
+      if (F(faces[i], k) != v) spokes.push_back({F(faces[i], k), static_cast<int>(i)});
+  std::sort(spokes.begin(), spokes.end());
+  auto& parent = scratch.parent;
+  parent.resize(faces.size());
   std::iota(parent.begin(), parent.end(), 0);
   auto find = [&](int i) {
     while (parent[i] != i) i = parent[i] = parent[parent[i]];
     return i;
   };
-  std::unordered_map<int, int> first_face_of_edge;
-  for (size_t i = 0; i < faces.size(); ++i)
-    for (int k = 0; k < 3; ++k) {
-      const int w = F(faces[i], k);
-      if (w == v) continue;
-      auto [it, inserted] = first_face_of_edge.emplace(w, static_cast<int>(i));
-      if (!inserted) parent[find(static_cast<int>(i))] = find(it->second);
-    }
+  for (size_t i = 1; i < spokes.size(); ++i)
+    if (spokes[i][0] == spokes[i - 1][0]) parent[find(spokes[i][1])] = find(spokes[i - 1][1]);
   const int root = find(0);
   for (size_t i = 1; i < faces.size(); ++i)
     if (find(static_cast<int>(i)) != root) {
@@ -80,6 +82,105 @@ void check_vertex_fan(const MeshTopology& t, const Faces& F, int v) {
       s << "vertex " << v << " is non-manifold: its faces form more than one fan";
       reject(s.str());
     }
+}
+
+// Rows of a CSR from their sizes: offsets only, indices sized but not filled.
+Adjacency rows_of_size(const std::vector<int>& count) {
+  Adjacency a;
+  a.offsets.resize(count.size() + 1);
+  a.offsets[0] = 0;
+  std::partial_sum(count.begin(), count.end(), a.offsets.begin() + 1);
+  a.indices.resize(a.offsets.back());
+  return a;
+}
+
+// Ends (smaller, larger) of half-edge `slot` = 3 f + k, from F(f, k) to F(f, (k + 1) % 3).
+std::array<int, 2> half_edge(const Faces& F, int slot) {
+  const int a = F(slot / 3, slot % 3), b = F(slot / 3, (slot % 3 + 1) % 3);
+  return {std::min(a, b), std::max(a, b)};
+}
+
+// Half-edge slots bucketed by their smaller vertex, each bucket in slot order (a stable counting sort).
+Adjacency half_edges_by_smaller_vertex(const Faces& F, int num_vertices) {
+  const int slots = 3 * static_cast<int>(F.rows());
+  std::vector<int> count(num_vertices, 0);
+  for (int s = 0; s < slots; ++s) ++count[half_edge(F, s)[0]];
+  Adjacency buckets = rows_of_size(count);
+  std::vector<int>& fill = count;
+  std::copy(buckets.offsets.begin(), buckets.offsets.end() - 1, fill.begin());
+  for (int s = 0; s < slots; ++s) buckets.indices[fill[half_edge(F, s)[0]]++] = s;
+  return buckets;
+}
+
+// Edges numbered in order of first appearance in F (face by face, corner by corner). An edge's first half-edge is
+// the first match in its bucket: no hash table, no allocation per edge.
+void build_edges(const Faces& F, MeshTopology& t) {
+  const int slots = 3 * t.num_faces;
+  const Adjacency buckets = half_edges_by_smaller_vertex(F, t.num_vertices);
+  t.face_edges.resize(t.num_faces, 3);
+  int* edge_of_slot = t.face_edges.data();  // row-major: slot 3f + k is face_edges(f, k)
+  std::vector<std::array<int, 2>> edges, edge_faces;
+  edges.reserve(slots / 2 + 8);
+  edge_faces.reserve(slots / 2 + 8);
+  for (int s = 0; s < slots; ++s) {
+    const auto [lo, hi] = half_edge(F, s);
+    int first = s;
+    for (int other : buckets[lo])
+      if (half_edge(F, other)[1] == hi) {
+        first = other;
+        break;
+      }
+    const int f = s / 3;
+    if (first == s) {
+      edge_of_slot[s] = static_cast<int>(edges.size());
+      edges.push_back({lo, hi});
+      edge_faces.push_back({f, -1});
+      continue;
+    }
+    const int e = edge_of_slot[s] = edge_of_slot[first];
+    auto& ef = edge_faces[e];
+    if (ef[1] != -1 || ef[0] == f) {
+      std::ostringstream msg;
+      msg << "edge (" << lo << ", " << hi << ") is non-manifold: faces " << ef[0] << ", " << ef[1] << " and " << f
+          << " share it";
+      reject(msg.str());
+    }
+    ef[1] = f;
+  }
+  using Pairs = Eigen::Map<const decltype(t.edges)>;
+  t.edges = Pairs(edges.data()->data(), static_cast<Eigen::Index>(edges.size()), 2);
+  t.edge_faces = Pairs(edge_faces.data()->data(), static_cast<Eigen::Index>(edge_faces.size()), 2);
+}
+
+void build_vertex_faces(const Faces& F, MeshTopology& t) {
+  std::vector<int> count(t.num_vertices, 0);
+  for (int f = 0; f < t.num_faces; ++f)
+    for (int k = 0; k < 3; ++k) ++count[F(f, k)];
+  t.vertex_faces = rows_of_size(count);
+  std::vector<int>& fill = count;
+  std::copy(t.vertex_faces.offsets.begin(), t.vertex_faces.offsets.end() - 1, fill.begin());
+  for (int f = 0; f < t.num_faces; ++f)
+    for (int k = 0; k < 3; ++k) t.vertex_faces.indices[fill[F(f, k)]++] = f;
+}
+
+void build_vertex_neighbors(MeshTopology& t) {
+  std::vector<int> count(t.num_vertices, 0);
+  t.is_boundary_vertex.assign(t.num_vertices, 0);
+  for (Eigen::Index e = 0; e < t.edges.rows(); ++e) {
+    ++count[t.edges(e, 0)];
+    ++count[t.edges(e, 1)];
+    if (t.edge_faces(e, 1) == -1) t.is_boundary_vertex[t.edges(e, 0)] = t.is_boundary_vertex[t.edges(e, 1)] = 1;
+  }
+  t.vertex_neighbors = rows_of_size(count);
+  auto& a = t.vertex_neighbors;
+  std::vector<int>& fill = count;
+  std::copy(a.offsets.begin(), a.offsets.end() - 1, fill.begin());
+  for (Eigen::Index e = 0; e < t.edges.rows(); ++e) {
+    a.indices[fill[t.edges(e, 0)]++] = t.edges(e, 1);
+    a.indices[fill[t.edges(e, 1)]++] = t.edges(e, 0);
+  }
+  for (int v = 0; v < t.num_vertices; ++v)
+    std::sort(a.indices.begin() + a.offsets[v], a.indices.begin() + a.offsets[v + 1]);
 }
 
 }  // namespace
@@ -98,51 +199,11 @@ MeshTopology build_topology(const Vertices& V, const Faces& F) {
   MeshTopology t;
   t.num_vertices = static_cast<int>(V.rows());
   t.num_faces = static_cast<int>(F.rows());
-  t.face_edges.resize(F.rows(), 3);
-
-  std::unordered_map<std::uint64_t, int> edge_ids;
-  edge_ids.reserve(F.rows() * 2);
-  std::vector<std::array<int, 2>> edges, edge_faces;
-  edges.reserve(F.rows() * 3 / 2 + 8);
-  edge_faces.reserve(F.rows() * 3 / 2 + 8);
-  for (int f = 0; f < t.num_faces; ++f)
-    for (int k = 0; k < 3; ++k) {
-      const int a = F(f, k), b = F(f, (k + 1) % 3);
-      auto [it, inserted] = edge_ids.emplace(edge_key(a, b), static_cast<int>(edges.size()));
-      if (inserted) {
-        edges.push_back({std::min(a, b), std::max(a, b)});
-        edge_faces.push_back({f, -1});
-      } else {
-        auto& ef = edge_faces[it->second];
-        if (ef[1] != -1 || ef[0] == f) {
-          std::ostringstream s;
-          s << "edge (" << std::min(a, b) << ", " << std::max(a, b) << ") is non-manifold: faces " << ef[0] << ", "
-            << ef[1] << " and " << f << " share it";
-          reject(s.str());
-        }
-        ef[1] = f;
-      }
-      t.face_edges(f, k) = it->second;
-    }
-  t.edges.resize(static_cast<Eigen::Index>(edges.size()), 2);
-  t.edge_faces.resize(static_cast<Eigen::Index>(edges.size()), 2);
-  for (size_t e = 0; e < edges.size(); ++e) {
-    t.edges.row(e) << edges[e][0], edges[e][1];
-    t.edge_faces.row(e) << edge_faces[e][0], edge_faces[e][1];
-  }
-
-  t.vertex_faces.assign(t.num_vertices, {});
-  for (int f = 0; f < t.num_faces; ++f)
-    for (int k = 0; k < 3; ++k) t.vertex_faces[F(f, k)].push_back(f);
-  t.vertex_neighbors.assign(t.num_vertices, {});
-  t.is_boundary_vertex.assign(t.num_vertices, 0);
-  for (size_t e = 0; e < edges.size(); ++e) {
-    t.vertex_neighbors[edges[e][0]].push_back(edges[e][1]);
-    t.vertex_neighbors[edges[e][1]].push_back(edges[e][0]);
-    if (edge_faces[e][1] == -1) t.is_boundary_vertex[edges[e][0]] = t.is_boundary_vertex[edges[e][1]] = 1;
-  }
-  for (auto& n : t.vertex_neighbors) std::sort(n.begin(), n.end());
-  for (int v = 0; v < t.num_vertices; ++v) check_vertex_fan(t, F, v);
+  build_edges(F, t);
+  build_vertex_faces(F, t);
+  build_vertex_neighbors(t);
+  FanScratch scratch;
+  for (int v = 0; v < t.num_vertices; ++v) check_vertex_fan(t, F, v, scratch);
   return t;
 }
 

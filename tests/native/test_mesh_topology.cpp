@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <stdexcept>
+#include <vector>
 
 #include "segrefine/mesh_topology.h"
 #include "test_meshes.h"
@@ -91,4 +94,43 @@ TEST(MeshTopology, KRing) {
   EXPECT_EQ(k_ring(t, {centre}, 0).size(), 1u);
   EXPECT_EQ(k_ring(t, {centre}, 1).size(), 7u);  // valence 6 on this grid
   EXPECT_EQ(k_ring(t, {centre}, 2).size(), 19u);
+}
+
+// The CSR rows read like the per-vertex vectors they replace: incident faces in increasing order, sorted 1-rings,
+// and edges numbered in order of first appearance in F.
+TEST(MeshTopology, CsrRowsMatchAPerVertexReference) {
+  auto mesh = test_meshes::icosphere(2);
+  const auto t = build_topology(mesh.V, mesh.F);
+  std::vector<std::vector<int>> faces(t.num_vertices), neighbours(t.num_vertices);
+  std::vector<std::array<int, 2>> first_seen;
+  for (int f = 0; f < t.num_faces; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = mesh.F(f, k), b = mesh.F(f, (k + 1) % 3);
+      faces[a].push_back(f);
+      const std::array<int, 2> edge = {std::min(a, b), std::max(a, b)};
+      if (std::find(first_seen.begin(), first_seen.end(), edge) == first_seen.end()) {
+        first_seen.push_back(edge);
+        neighbours[a].push_back(b);
+        neighbours[b].push_back(a);
+      }
+    }
+  ASSERT_EQ(t.edges.rows(), static_cast<Eigen::Index>(first_seen.size()));
+  for (size_t e = 0; e < first_seen.size(); ++e) {
+    EXPECT_EQ(t.edges(e, 0), first_seen[e][0]);
+    EXPECT_EQ(t.edges(e, 1), first_seen[e][1]);
+  }
+  ASSERT_EQ(t.vertex_faces.size(), static_cast<size_t>(t.num_vertices));
+  for (int v = 0; v < t.num_vertices; ++v) {
+    std::sort(neighbours[v].begin(), neighbours[v].end());
+    const IndexRange row = t.vertex_faces[v];
+    EXPECT_EQ(std::vector<int>(row.begin(), row.end()), faces[v]) << "vertex " << v;
+    EXPECT_EQ(std::vector<int>(t.vertex_neighbors[v].begin(), t.vertex_neighbors[v].end()), neighbours[v]);
+    ASSERT_FALSE(row.empty());
+    EXPECT_EQ(row.size(), faces[v].size());
+    EXPECT_EQ(row[0], row.front());
+    EXPECT_EQ(row[row.size() - 1], row.back());
+    size_t count = 0;
+    for (int f : row) EXPECT_EQ(f, faces[v][count++]);
+  }
+  for (Eigen::Index e = 0; e < t.edges.rows(); ++e) EXPECT_EQ(t.edge_between(t.edges(e, 1), t.edges(e, 0)), e);
 }

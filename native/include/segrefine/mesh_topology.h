@@ -1,12 +1,47 @@
 // Mesh connectivity and input validation.
 #pragma once
 
-#include <array>
+#include <array>  // kept for the files that include this header and use std::array
+#include <cstddef>
 #include <vector>
 
 #include "segrefine/types.h"
 
 namespace segrefine {
+
+// Read-only view of a run of ids (one row of an Adjacency); reads like a const std::vector<int>.
+class IndexRange {
+ public:
+  using value_type = int;
+  using const_iterator = const int*;
+  using iterator = const int*;
+
+  IndexRange() = default;
+  IndexRange(const int* begin, const int* end) : begin_(begin), end_(end) {}
+  const int* begin() const { return begin_; }
+  const int* end() const { return end_; }
+  size_t size() const { return static_cast<size_t>(end_ - begin_); }
+  bool empty() const { return begin_ == end_; }
+  int operator[](size_t i) const { return begin_[i]; }
+  int front() const { return *begin_; }
+  int back() const { return end_[-1]; }
+
+ private:
+  const int* begin_ = nullptr;
+  const int* end_ = nullptr;
+};
+
+// Rows of ids in compressed (CSR) form: row i is indices[offsets[i] .. offsets[i + 1]). Two arrays for the whole
+// mesh instead of one heap block per vertex (about 4 times smaller, and no allocation per row).
+struct Adjacency {
+  std::vector<int> offsets = {0};  // #rows + 1
+  std::vector<int> indices;
+
+  size_t size() const { return offsets.size() - 1; }
+  IndexRange operator[](size_t i) const {
+    return {indices.data() + offsets[i], indices.data() + offsets[i + 1]};
+  }
+};
 
 // Connectivity of a validated edge-manifold triangle mesh. Face winding may be inconsistent (Moebius strip,
 // Klein bottle): nothing here depends on a global orientation.
@@ -19,8 +54,8 @@ struct MeshTopology {
   Eigen::Matrix<int, Eigen::Dynamic, 2, Eigen::RowMajor> edge_faces;
   // face_edges  #F by 3; face_edges(f,k) is the edge from F(f,k) to F(f,(k+1)%3)
   Faces face_edges;
-  std::vector<std::vector<int>> vertex_faces;      // incident faces of each vertex
-  std::vector<std::vector<int>> vertex_neighbors;  // 1-ring vertices, sorted
+  Adjacency vertex_faces;      // incident faces of each vertex, increasing
+  Adjacency vertex_neighbors;  // 1-ring vertices, increasing
   std::vector<char> is_boundary_vertex;
 
   // Edge id joining a and b, or -1.
