@@ -3,10 +3,10 @@
 #include <Eigen/Geometry>
 
 #include "segrefine/bicgstab.h"
+#include "segrefine/cpu_clock.h"
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -164,6 +164,7 @@ void LevelSetFlow::reinitialise() {
   band_exhausted_ = false;
   bool rebuilt = all;
   std::vector<Band> kept;
+  kept.reserve(num_phases_);  // Band is expensive to copy, and vector growth would copy it
   std::vector<char> has_band(num_phases_, 0);
   for (auto& band : bands_)
     if (!all && !crossing[band.phase].empty() && !phase_moved_[band.phase]) {
@@ -223,12 +224,14 @@ void LevelSetFlow::build_band(Band& band, const std::vector<int>& seeds) {
       band.vertices.push_back(s);
       band.depth.push_back(0);
     }
-  // Gradient rows (depth <= rings) need values two rings out (fits may use the 2-ring); updated rows (depth <=
-  // rings - 2) need gradients two rings out.
+  // Updated rows (depth <= rings - 2) need the faces around them. Paper mode also evaluates W_grad two rings
+  // further (fits may use the 2-ring), at the flux points up to depth `rings`.
+  const bool paper = options_.divergence == Divergence::Paper;
+  const int outer = paper ? rings + 2 : rings - 1;
   for (size_t head = 0; head < band.vertices.size(); ++head) {
     const int v = band.vertices[head];
     const int d = band.depth[head];
-    if (d == rings + 2) continue;
+    if (d == outer) continue;
     for (int w : t.vertex_neighbors[v])
       if (local_index_[w] < 0) {
         local_index_[w] = static_cast<int>(band.vertices.size());
@@ -241,21 +244,19 @@ void LevelSetFlow::build_band(Band& band, const std::vector<int>& seeds) {
   band.updated_rows = static_cast<int>(std::upper_bound(band.depth.begin(), band.depth.end(), rings - 2) -
                                        band.depth.begin());
 
-  // The paper's W_grad rows give |grad phi| at the updated vertices (and, in Paper mode, the flux points too).
-  const bool paper = options_.divergence == Divergence::Paper;
-  const int gradient_rows = paper ? band.gradient_rows : band.updated_rows;
   std::vector<Eigen::Triplet<double>> triplets;
-  for (int i = 0; i < gradient_rows; ++i)
-    for (int c = 0; c < 3; ++c)
-      for (SparseMatrix::InnerIterator it(ops_.gradient, 3 * band.vertices[i] + c); it; ++it) {
-        const int j = local_index_[it.col()];
-        if (j < 0) throw std::logic_error("fit support reaches outside the narrow band");
-        triplets.emplace_back(3 * i + c, j, it.value());
-      }
-  band.G.resize(3 * gradient_rows, static_cast<Eigen::Index>(band.vertices.size()));
-  band.G.setFromTriplets(triplets.begin(), triplets.end());
-  triplets.clear();
   if (paper) {
+    // The paper's W_grad rows give |grad phi| at the updated vertices and the gradient at the flux points.
+    for (int i = 0; i < band.gradient_rows; ++i)
+      for (int c = 0; c < 3; ++c)
+        for (SparseMatrix::InnerIterator it(ops_.gradient, 3 * band.vertices[i] + c); it; ++it) {
+          const int j = local_index_[it.col()];
+          if (j < 0) throw std::logic_error("fit support reaches outside the narrow band");
+          triplets.emplace_back(3 * i + c, j, it.value());
+        }
+    band.G.resize(3 * band.gradient_rows, static_cast<Eigen::Index>(band.vertices.size()));
+    band.G.setFromTriplets(triplets.begin(), triplets.end());
+    triplets.clear();
     // Flux g grad phi / |grad phi| at the gradient rows, then W_div (Eq. 10) at the updated rows.
     for (int i = 0; i < band.updated_rows; ++i)
       for (SparseMatrix::InnerIterator it(ops_.divergence, band.vertices[i]); it; ++it) {
@@ -299,10 +300,12 @@ void LevelSetFlow::build_band(Band& band, const std::vector<int>& seeds) {
     }
     band.flux.resize(3 * static_cast<Eigen::Index>(faces.size()), static_cast<Eigen::Index>(band.vertices.size()));
     band.flux.setFromTriplets(flux.begin(), flux.end());
+    std::vector<Eigen::Triplet<double>> mass;
     for (int i = 0; i < band.updated_rows; ++i) {
       const int v = band.vertices[i];
       double lumped = 0;
       for (int f : t.vertex_faces[v]) lumped += area[face_index_[f]] / 3;
+      for (int f : t.vertex_faces[v]) mass.emplace_back(i, face_index_[f], area[face_index_[f]] / 3 / lumped);
       // Selective mass scaling: a vertex too stiff for the explicit step gets a larger lumped mass.
       if (mass_scaling_) lumped *= std::max(1.0, dt_ * row_bound_(v) / kMassScaling);
       for (int f : t.vertex_faces[v]) {
@@ -313,6 +316,8 @@ void LevelSetFlow::build_band(Band& band, const std::vector<int>& seeds) {
     }
     band.divergence.resize(band.updated_rows, 3 * static_cast<Eigen::Index>(faces.size()));
     band.divergence.setFromTriplets(triplets.begin(), triplets.end());
+    band.face_mass.resize(band.updated_rows, static_cast<Eigen::Index>(faces.size()));
+    band.face_mass.setFromTriplets(mass.begin(), mass.end());
     for (int f : faces) face_index_[f] = -1;
   }
   for (int v : band.vertices) local_index_[v] = -1;
@@ -344,7 +349,10 @@ void LevelSetFlow::index_bands() {
 }
 
 void LevelSetFlow::evolve(Band& band) {
-  if (advance(band, dt_)) return;
+  if (advance(band, dt_)) {
+    if (options_.scheme == Scheme::SemiImplicit) band.phi.head(band.updated_rows) = band.work.update;
+    return;
+  }
   // A semi-implicit solve that stalls (stiff rows, e.g. near the mesh boundary) is retried as 2, 4, 8 substeps.
   const Vector start = band.phi;
   for (int substeps = 2; substeps <= 8; substeps *= 2) {
@@ -357,7 +365,7 @@ void LevelSetFlow::evolve(Band& band) {
     const Vector result = band.work.update;  // rare path (a stalled solve): allocation does not matter
     band.phi = start;
     if (ok) {
-      band.work.update = result;
+      band.phi.head(band.updated_rows) = result;
       return;
     }
   }
@@ -366,8 +374,9 @@ void LevelSetFlow::evolve(Band& band) {
 }
 
 // Eq. 4 (+ the balloon of Section 7.1): phi_t = |grad phi| div(g grad phi / |grad phi|) - nu g |grad phi|, one step
-// of length dt from band.phi into band.work.update. False when the semi-implicit solve did not converge.
-bool LevelSetFlow::advance(const Band& band, double dt) {
+// of length dt: explicit in place in band.phi, semi-implicit into band.work.update. False when the semi-implicit
+// solve did not converge.
+bool LevelSetFlow::advance(Band& band, double dt) {
   const bool paper = options_.divergence == Divergence::Paper;
   const SparseMatrix& flux_op = paper ? band.G : band.flux;
   const int updated = band.updated_rows;
@@ -376,28 +385,34 @@ bool LevelSetFlow::advance(const Band& band, double dt) {
   const double nu = balloon_phase_[band.phase] ? options_.balloon : 0.0;
   // Buffers live with the band: no allocation per step (Blender's jemalloc made per-step temporaries 8x slower).
   Band::Work& w = band.work;
-  // Data flow: phi -> gradient at the flux points -> weight = g / |grad| -> divergence of the weighted gradient,
-  // times |grad phi| at the updated vertices (Eq. 4).
+  // Data flow: phi -> gradient at the flux points -> Q = |grad phi| there -> divergence of g grad phi / Q, times
+  // |grad phi| at the updated vertices (Eq. 4).
+  const bool explicit_step = options_.scheme == Scheme::Explicit;
   w.grad.noalias() = flux_op * band.phi;
-  w.weight.resize(3 * points);
+  if (!explicit_step) w.weight.resize(3 * points);
+  if (!paper) w.face_q.resize(points);
   w.norm.resize(updated);
   for (Eigen::Index p = 0; p < points; ++p) {
     const double length = std::sqrt(w.grad.segment<3>(3 * p).squaredNorm() + eps2);
-    w.weight.segment<3>(3 * p).setConstant(band.flux_g(p) / length);
-    if (paper && p < updated) w.norm(p) = length;
+    const double weight = band.flux_g(p) / length;
+    if (explicit_step) w.grad.segment<3>(3 * p) *= weight;
+    else w.weight.segment<3>(3 * p).setConstant(weight);
+    if (!paper) w.face_q(p) = length;
+    else if (p < updated) w.norm(p) = length;
   }
   if (!paper) {
-    w.vertex_grad.noalias() = band.G * band.phi;
-    for (int i = 0; i < updated; ++i) w.norm(i) = std::sqrt(w.vertex_grad.segment<3>(3 * i).squaredNorm() + eps2);
+    // |grad phi| at vertex i: the area-weighted mean of the face gradients' Q around it (first order, like the
+    // P1 flux). A harmonic mean (the lumped mass of Walkington's scheme) is smaller wherever a face straddles a
+    // ridge of phi and delays pinch-offs (a thin bar then splits too late).
+    w.norm.noalias() = band.face_mass * w.face_q;
   }
-  w.update.resize(updated);
-  if (options_.scheme == Scheme::Explicit) {
-    w.grad.array() *= w.weight.array();
+  if (explicit_step) {
+    // In place: row i reads only its own old value.
     w.div.noalias() = band.divergence * w.grad;
-    for (int i = 0; i < updated; ++i)
-      w.update(i) = band.phi(i) + dt * w.norm(i) * (w.div(i) - nu * g_(band.vertices[i]));
+    for (int i = 0; i < updated; ++i) band.phi(i) += dt * w.norm(i) * (w.div(i) - nu * g_(band.vertices[i]));
     return true;
   }
+  w.update.resize(updated);
   // Linearised around phi^n: A = diag(norm) div diag(g / |grad|) grad, values beyond the updated rows held fixed,
   // so (I - dt A_uu) phi_u = phi_u^n + dt A_uf phi_f - dt nu g norm. Applied matrix-free.
   w.full = band.phi;  // values the solve holds fixed live in its tail
@@ -492,16 +507,9 @@ void LevelSetFlow::project() {
   for (const auto& [v, phase] : changed_) vertex_phases_(v) = phase;
 }
 
-double LevelSetFlow::step() {
-  double motion = 0;
-  for (auto& band : bands_) {
-    evolve(band);
-    for (int i = 0; i < band.updated_rows; ++i)
-      if (std::abs(band.phi(i)) < mean_edge_) motion = std::max(motion, std::abs(band.work.update(i) - band.phi(i)));
-    band.phi.head(band.updated_rows) = band.work.update;
-  }
+void LevelSetFlow::step() {
+  for (auto& band : bands_) evolve(band);
   project();
-  return motion;
 }
 
 double LevelSetFlow::motion_since_reinitialise() const {
@@ -513,24 +521,19 @@ double LevelSetFlow::motion_since_reinitialise() const {
   return motion;
 }
 
-}  // namespace segrefine
-
-namespace segrefine {
-
 double LevelSetFlow::bare_product_seconds(int repeats) const {
-  double best = INFINITY;
+  // A mean, like the steps it is compared with, so that a loaded machine's cache misses weigh on both alike.
   double sink = 0;
-  for (int r = 0; r < repeats; ++r) {
-    const auto start = std::chrono::steady_clock::now();
+  const double start = thread_seconds();
+  for (int r = 0; r < repeats; ++r)
     for (const auto& band : bands_) {
       const SparseMatrix& flux_op = options_.divergence == Divergence::Paper ? band.G : band.flux;
-      const Vector grad = flux_op * band.phi;
-      const Vector div = band.divergence * grad;
-      sink += div.size() ? div(0) : 0.0;
+      band.work.grad.noalias() = flux_op * band.phi;
+      band.work.div.noalias() = band.divergence * band.work.grad;
+      sink += band.work.div.size() ? band.work.div(0) : 0.0;
     }
-    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  }
-  return sink == INFINITY ? 0 : best;  // sink keeps the products from being optimised away
+  const double seconds = (thread_seconds() - start) / std::max(1, repeats);
+  return sink == INFINITY ? 0 : seconds;  // sink keeps the products from being optimised away
 }
 
 }  // namespace segrefine

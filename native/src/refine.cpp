@@ -1,19 +1,16 @@
 #include "segrefine/refine.h"
 
 #include <algorithm>
-#include <chrono>
 #include <map>
 #include <sstream>
 
+#include "segrefine/cpu_clock.h"
 #include "segrefine/labels.h"
 
 namespace segrefine {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
+double seconds_since(double start) { return thread_seconds() - start; }
 
 void check_labels(const IntVector& face_labels, int num_faces) {
   if (face_labels.size() != num_faces) {
@@ -145,7 +142,7 @@ double curve_energy(const ZeroLevelSet& curves, const Faces& F, const Vector& g)
 }
 
 RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_labels, const RefineOptions& options) {
-  const auto start = Clock::now();
+  const auto start = thread_seconds();
   RefineResult result;
   RefineReport& report = result.report;
   const DifferentialOperators ops = build_operators(V, F);
@@ -194,7 +191,7 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
   report.seconds_precompute = seconds_since(start);
 
   // Algorithm 1, Steps 2-5.
-  const auto flow_start = Clock::now();
+  const auto flow_start = thread_seconds();
   std::vector<int> components_before;
   label_components(t, initial_phases, components_before);
   std::vector<std::pair<int, double>> previous_crossings = crossings(extract());
@@ -202,7 +199,7 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
   std::vector<int> vanished_at(num_phases, -1);  // step at which each phase was first seen empty
   report.reason = "step cap";
   for (int step = 1; step <= options.flow.max_steps; ++step) {
-    const auto step_start = Clock::now();
+    const auto step_start = thread_seconds();
     flow.step();
     report.seconds_steps += seconds_since(step_start);
     report.steps = step;
@@ -212,7 +209,7 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
     // End of a period: convergence test (DESIGN.md note 11), progress, then Step 1 again. The crossings' motion is
     // compared with the tolerance scaled by the period's duration, relative to reinit_interval steps of h^2, so
     // the small explicit steps are not mistaken for convergence.
-    const auto period_start = Clock::now();
+    const auto period_start = thread_seconds();
     const ZeroLevelSet current = extract();
     const auto now_crossings = crossings(current);
     const double h = flow.mean_edge_length();
@@ -240,7 +237,7 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
     }
     if (step < options.flow.max_steps) {
       report.seconds_periods += seconds_since(period_start);
-      const auto reinit_start = Clock::now();
+      const auto reinit_start = thread_seconds();
       flow.reinitialise();
       report.seconds_reinitialise += seconds_since(reinit_start);
       ++report.reinitialisations;
@@ -250,10 +247,10 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
   report.seconds_flow = seconds_since(flow_start);
   report.band_rebuilds = flow.band_rebuilds();
   report.mass_scaled_vertices = flow.mass_scaled_vertices();
-  report.seconds_bare_product = flow.bare_product_seconds(5);
+  report.seconds_bare_product = flow.bare_product_seconds(20);
 
   // Output: curves, vertex and face labels in the caller's labels, topology events.
-  const auto output_start = Clock::now();
+  const auto output_start = thread_seconds();
   const IntVector& phases = flow.vertex_phases();
   ZeroLevelSet curves = extract();
   const IntVector face_phase_out =

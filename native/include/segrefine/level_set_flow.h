@@ -72,9 +72,8 @@ class LevelSetFlow {
   // move. A phase's band is rebuilt around its current boundary when that front has moved two rings or more since
   // it was built; otherwise it is kept with its operators.
   void reinitialise();
-  // One time step of every phase, then the projection. Returns the largest |change of phi| at vertices near the
-  // zero sets (a displacement, since |grad phi| ~ 1).
-  double step();
+  // One time step of every phase, then the projection.
+  void step();
   // True when a vertex near the outer rings of a band changed phase: reinitialise before the next step.
   bool band_exhausted() const { return band_exhausted_; }
 
@@ -98,8 +97,8 @@ class LevelSetFlow {
   double mean_edge_length() const { return mean_edge_; }
   // Largest |phi now - phi at the last reinitialisation| near the zero sets.
   double motion_since_reinitialise() const;
-  // Seconds for one bare pass of the band operators (W_grad then W_div, one sparse product each per phase), the
-  // yardstick a step's cost is compared with in the benchmarks; best of `repeats`.
+  // CPU seconds for one bare pass of the band operators (the flux then the divergence, one sparse product each per
+  // phase, into the step's own buffers), the yardstick a step's cost is compared with; mean of `repeats` passes.
   double bare_product_seconds(int repeats) const;
 
  private:
@@ -107,16 +106,16 @@ class LevelSetFlow {
     int phase = 0;
     std::vector<int> vertices;  // BFS order from the boundary: depth never decreases
     std::vector<int> depth;
-    int gradient_rows = 0;  // vertices[0, gradient_rows) are within band_rings: gradient computed there
+    int gradient_rows = 0;  // vertices[0, gradient_rows) are within band_rings: Paper mode evaluates W_grad there
     int updated_rows = 0;   // vertices[0, updated_rows) are within band_rings - 2: phi evolves there
-    // Band operators in local indices: G = the paper's W_grad rows (|grad phi| at the updated rows; in Paper mode
-    // also the flux points); flux = gradient at the flux points (Weak: P1 face gradients); divergence = from the
-    // flux points to the updated rows (Paper: W_div of Eq. 10; Weak: -M^-1 P^T diag(area)); flux_g = g there.
-    SparseMatrix G, flux, divergence;
+    // Band operators in local indices. Paper: G = the paper's W_grad rows (|grad phi| at the updated rows and
+    // the flux points), divergence = W_div of Eq. 10. Weak: flux = P1 face gradients, divergence = -M^-1 P^T
+    // diag(area), face_mass = (A_f / 3) / M_i from the faces to the updated rows. flux_g = g at the flux points.
+    SparseMatrix G, flux, divergence, face_mass;
     Vector flux_g;
     // Per-step buffers, reused so that a step allocates nothing.
     struct Work {
-      Vector grad, vertex_grad, weight, norm, div, update, full, rhs, inverse_diagonal;
+      Vector grad, face_q, weight, norm, div, update, full, rhs, inverse_diagonal;
       BicgstabWorkspace solver;
     };
     mutable Work work;
@@ -126,7 +125,7 @@ class LevelSetFlow {
   void build_band(Band& band, const std::vector<int>& seeds);
   void signed_distance(Band& band, const std::vector<int>& crossing_faces, const Vector* previous_phi);
   void evolve(Band& band);
-  bool advance(const Band& band, double dt);
+  bool advance(Band& band, double dt);
   void project();
   void index_bands();
   double automatic_time_step() const;

@@ -53,11 +53,12 @@ struct RefineReport {
   int steps = 0;
   bool converged = false;
   std::string reason;  // "stationary" (zero set stopped moving) or "step cap"
+  // CPU seconds of the calling thread (cpu_clock.h): wall time on an idle machine, not inflated by other jobs.
   double seconds_precompute = 0, seconds_flow = 0, seconds_output = 0;
   double seconds_steps = 0;         // parts of seconds_flow: flow steps, reinitialisations, and the end-of-period
   double seconds_reinitialise = 0;  // work (curve extraction, convergence test, energy, progress callback)
   double seconds_periods = 0;
-  double seconds_bare_product = 0;  // one bare band operator product at the end (LevelSetFlow::bare_product_seconds)
+  double seconds_bare_product = 0;  // one bare band operator pass at the end (LevelSetFlow::bare_product_seconds)
   int band_size = 0;  // vertices in the bands at the end (largest over the run in max_band_size)
   int max_band_size = 0;
   int reinitialisations = 0;
