@@ -3,6 +3,8 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace segrefine {
 namespace {
@@ -30,56 +32,168 @@ void tangent_basis(const Vec3& n, const Vec3& towards, Vec3& t1, Vec3& t2) {
   t2 = n.cross(t1);
 }
 
-struct Fit {
-  bool ok = false;
-  double condition = 0.0;
-  Eigen::MatrixXd phi;  // coefficients (d by #support) = pseudo-inverse of the design matrix
+// Support points in the centre's frame: tangent coordinates (u, v) and height h. Buffers reused across vertices.
+struct LocalPoints {
+  std::vector<double> u, v, h;
+  int size() const { return static_cast<int>(u.size()); }
 };
 
-// Least-squares fit operator of Eq. 7 (linear: D = 3) or Eq. 8 (quadratic: D = 6), rows in the paper's order.
+// First fundamental form of chi(u,v) = (u, v, h(u,v)) (DESIGN.md note 1: 1 + h_u^2, not the paper's 1 - w1^2).
+struct FirstForm {
+  FirstForm(double hu, double hv) : E(1 + hu * hu), F(hu * hv), G(1 + hv * hv), det(E * G - F * F) {}
+  double E, F, G, det;
+};
+
+// One candidate fit: its condition number and the height's coefficients (paper's order).
+struct Solution {
+  bool ok = false;
+  double condition = 0.0;
+  Eigen::Matrix<double, 6, 1> coefficients = Eigen::Matrix<double, 6, 1>::Zero();
+};
+
+// Least-squares fit of Eq. 7 (linear: D = 3) or Eq. 8 (quadratic: D = 6), rows in the paper's order, with at most
+// MaxRows points (Eigen::Dynamic: any number), so that the common supports live on the stack.
 // u, v are scaled by the support radius before solving, which makes the condition number scale-free.
 // A = Q R (Householder): the condition number of A is that of the D x D factor R (from the eigenvalues of R^T R, a
-// fixed-size solve), and pinv(A) = R^-1 Q^T. Several times faster than an SVD of A, the bulk of the build time.
-template <int D>
-Fit fit_operator(const Eigen::VectorXd& u, const Eigen::VectorXd& v, double max_condition) {
-  const int n = static_cast<int>(u.size());
-  Fit fit;
-  if (n < D) return fit;
+// fixed-size solve). The fit's pseudo-inverse is phi = diag(scale) R^-1 Q_thin^T; only the two rows the gradient needs
+// are formed (as Q [R^-T s_r e_r; 0]) and only when `weights` is given.
+template <int D, int MaxRows>
+Solution solve(const LocalPoints& p, const LocalFit& frame, double max_condition, std::vector<double>* weights) {
+  using Design = Eigen::Matrix<double, Eigen::Dynamic, D, Eigen::ColMajor, MaxRows, D>;
+  using Column = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, MaxRows, 1>;
+  const int n = p.size();
+  Solution out;
+  if (n < D) return out;
+  const Eigen::Map<const Column> u(p.u.data(), n), v(p.v.data(), n), h(p.h.data(), n);
   const double radius = std::max(std::sqrt((u.array().square() + v.array().square()).maxCoeff()), 1e-300);
-  const Eigen::ArrayXd su = u.array() / radius, sv = v.array() / radius;
-  Eigen::Matrix<double, Eigen::Dynamic, D> A(n, D);
-  Eigen::Matrix<double, D, 1> column_scale;
+  const Column su = u / radius, sv = v / radius;
+  Design A(n, D);
+  Eigen::Matrix<double, D, 1> scale;
   if constexpr (D == 6) {
-    A << su * su, su * sv, sv * sv, su, sv, Eigen::VectorXd::Ones(n);
-    column_scale << 1 / (radius * radius), 1 / (radius * radius), 1 / (radius * radius), 1 / radius, 1 / radius, 1;
+    A << su.cwiseProduct(su), su.cwiseProduct(sv), sv.cwiseProduct(sv), su, sv, Column::Ones(n);
+    scale << 1 / (radius * radius), 1 / (radius * radius), 1 / (radius * radius), 1 / radius, 1 / radius, 1;
   } else {
-    A << su, sv, Eigen::VectorXd::Ones(n);
-    column_scale << 1 / radius, 1 / radius, 1;
+    A << su, sv, Column::Ones(n);
+    scale << 1 / radius, 1 / radius, 1;
   }
-  const Eigen::HouseholderQR<Eigen::Matrix<double, Eigen::Dynamic, D>> qr(A);
+  const Eigen::HouseholderQR<Design> qr(A);
   const Eigen::Matrix<double, D, D> R = qr.matrixQR().template topRows<D>().template triangularView<Eigen::Upper>();
   const Eigen::Matrix<double, D, 1> eigenvalues =
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, D, D>>(R.transpose() * R, Eigen::EigenvaluesOnly)
           .eigenvalues();
-  fit.condition = eigenvalues(0) > 0 ? std::sqrt(eigenvalues(D - 1) / eigenvalues(0)) : INFINITY;
-  if (!(fit.condition <= max_condition)) return fit;
-  // phi = diag(column_scale) R^-1 Q_thin^T, computed as its transpose Q [R^-T diag(column_scale); 0].
-  Eigen::MatrixXd padded = Eigen::MatrixXd::Zero(n, D);
-  padded.topRows<D>() = R.transpose().template triangularView<Eigen::Lower>().solve(
-      Eigen::Matrix<double, D, D>(column_scale.asDiagonal()));
-  fit.phi = (qr.householderQ() * padded).transpose();
-  fit.ok = true;
-  return fit;
+  out.condition = eigenvalues(0) > 0 ? std::sqrt(eigenvalues(D - 1) / eigenvalues(0)) : INFINITY;
+  if (!(out.condition <= max_condition)) return out;
+  out.ok = true;
+  const Column qth = qr.householderQ().transpose() * h;
+  const Eigen::Matrix<double, D, 1> c = R.template triangularView<Eigen::Upper>().solve(qth.template head<D>());
+  out.coefficients.template head<D>() = scale.cwiseProduct(c);
+  if (!weights) return out;
+
+  const int row_u = D - 3, row_v = D - 2;
+  const double hu = out.coefficients(row_u), hv = out.coefficients(row_v);
+  const FirstForm I(hu, hv);
+  const Vec3 chi_u = frame.t1 + hu * frame.normal, chi_v = frame.t2 + hv * frame.normal;
+  Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::ColMajor, MaxRows, 2> padded =
+      Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::ColMajor, MaxRows, 2>::Zero(n, 2);
+  Eigen::Matrix<double, D, 2> picked = Eigen::Matrix<double, D, 2>::Zero();
+  picked(row_u, 0) = scale(row_u);
+  picked(row_v, 1) = scale(row_v);
+  padded.template topRows<D>() = R.transpose().template triangularView<Eigen::Lower>().solve(picked);
+  const auto phi_t = (qr.householderQ() * padded).eval();  // n x 2: phi_u^T, phi_v^T
+  // Eq. 6 with f_u = phi_u f, f_v = phi_v f: W_grad = ((G chi_u - F chi_v) phi_u + (E chi_v - F chi_u) phi_v) / det
+  weights->resize(3 * static_cast<size_t>(n));
+  Eigen::Map<Eigen::Matrix3Xd>(weights->data(), 3, n) =
+      ((I.G * chi_u - I.F * chi_v) * phi_t.col(0).transpose() + (I.E * chi_v - I.F * chi_u) * phi_t.col(1).transpose()) /
+      I.det;
+  return out;
 }
 
-std::vector<int> two_ring(const MeshTopology& t, int v) {
-  std::vector<int> ring = {v};
-  for (int w : t.vertex_neighbors[v]) ring.push_back(w);
+template <int D>
+Solution solve_any(const LocalPoints& p, const LocalFit& frame, double max_condition, std::vector<double>* weights) {
+  constexpr int stack_rows = 24;  // 1-rings up to valence 23 and most 2-rings
+  return p.size() <= stack_rows ? solve<D, stack_rows>(p, frame, max_condition, weights)
+                                : solve<D, Eigen::Dynamic>(p, frame, max_condition, weights);
+}
+
+// The centre v, then its 1-ring, then the rest of its 2-ring (first-seen order).
+void two_ring(const MeshTopology& t, int v, std::vector<int>& ring) {
+  ring.assign(1, v);
+  ring.insert(ring.end(), t.vertex_neighbors[v].begin(), t.vertex_neighbors[v].end());
   const size_t first = ring.size();
   for (size_t i = 1; i < first; ++i)
     for (int w : t.vertex_neighbors[ring[i]])
       if (std::find(ring.begin(), ring.end(), w) == ring.end()) ring.push_back(w);
-  return ring;
+}
+
+void one_ring(const MeshTopology& t, int v, std::vector<int>& ring) {
+  ring.assign(1, v);
+  ring.insert(ring.end(), t.vertex_neighbors[v].begin(), t.vertex_neighbors[v].end());
+}
+
+void local_points(const Vertices& V, const std::vector<int>& support, const LocalFit& frame, LocalPoints& p) {
+  const Vec3 p0 = V.row(support[0]);
+  p.u.resize(support.size());
+  p.v.resize(support.size());
+  p.h.resize(support.size());
+  for (size_t i = 0; i < support.size(); ++i) {
+    const Vec3 d = Vec3(V.row(support[i])) - p0;
+    p.u[i] = d.dot(frame.t1);
+    p.v[i] = d.dot(frame.t2);
+    p.h[i] = d.dot(frame.normal);
+  }
+}
+
+// Principal curvatures of the quadratic fit h = w0 u^2 + w1 uv + w2 v^2 + w3 u + w4 v + w5.
+void principal_curvatures(const Eigen::Matrix<double, 6, 1>& w, LocalFit& fit) {
+  const FirstForm I(w(3), w(4));
+  // Second fundamental form w.r.t. the graph normal (-h_u, -h_v, 1)/W; curvature positive bending away from it.
+  const double W = std::sqrt(I.det);
+  Eigen::Matrix2d first, second;
+  first << I.E, I.F, I.F, I.G;
+  second << 2 * w(0) / W, w(1) / W, w(1) / W, 2 * w(2) / W;
+  const Eigen::Matrix2d shape = -first.inverse() * second;
+  const double tr = shape.trace(), dt = shape.determinant();
+  const double disc = std::sqrt(std::max(0.0, tr * tr / 4 - dt));
+  fit.k_min = tr / 2 - disc;
+  fit.k_max = tr / 2 + disc;
+}
+
+// Scratch of the fits, reused across vertices: no allocation per vertex once the largest support has been seen.
+struct FitScratch {
+  std::vector<int> ring1, ring2;
+  LocalPoints points;
+  std::vector<double> weights;  // 3 by #support, column-major
+};
+
+// Fits vertex v (frame, kind, condition, curvatures); returns the chosen support (one of scratch's rings).
+const std::vector<int>& fit_vertex(const Vertices& V, const MeshTopology& t, int v, const Vec3& normal,
+                                   const FitOptions& options, bool with_weights, FitScratch& s, LocalFit& fit) {
+  fit.normal = normal;
+  tangent_basis(normal, Vec3(V.row(t.vertex_neighbors[v][0])) - Vec3(V.row(v)), fit.t1, fit.t2);
+  one_ring(t, v, s.ring1);
+  s.ring2.clear();  // built only when the 1-ring quadratic fit fails
+  struct Candidate {
+    std::vector<int>* support;
+    bool quadratic;
+    FitKind kind;
+  };
+  const Candidate candidates[] = {{&s.ring1, true, FitKind::Quadratic},
+                                  {&s.ring2, true, FitKind::QuadraticTwoRing},
+                                  {&s.ring1, false, FitKind::Linear},
+                                  {&s.ring2, false, FitKind::LinearTwoRing}};
+  std::vector<double>* weights = with_weights ? &s.weights : nullptr;
+  for (const auto& c : candidates) {
+    if (c.support == &s.ring2 && s.ring2.empty()) two_ring(t, v, s.ring2);
+    local_points(V, *c.support, fit, s.points);
+    const Solution solution = c.quadratic ? solve_any<6>(s.points, fit, options.max_condition, weights)
+                                          : solve_any<3>(s.points, fit, options.max_condition, weights);
+    fit.condition = solution.condition;
+    if (!solution.ok) continue;
+    fit.kind = c.kind;
+    if (c.quadratic) principal_curvatures(solution.coefficients, fit);
+    return *c.support;
+  }
+  throw std::invalid_argument("vertex " + std::to_string(v) + ": no well-conditioned local fit");
 }
 
 }  // namespace
@@ -120,74 +234,43 @@ std::vector<Vec3> vertex_normals(const Vertices& V, const Faces& F, const MeshTo
   return normals;
 }
 
-std::vector<LocalFit> local_fits(const Vertices& V, const MeshTopology& topology, const std::vector<Vec3>& normals,
-                                 const FitOptions& options) {
-  std::vector<LocalFit> fits(topology.num_vertices);
+size_t expected_support_total(const MeshTopology& topology) {
+  size_t total = 0;
+  std::vector<int> ring;
   for (int v = 0; v < topology.num_vertices; ++v) {
-    LocalFit& lf = fits[v];
-    lf.normal = normals[v];
-    const Vec3 p0 = V.row(v);
-    tangent_basis(lf.normal, Vec3(V.row(topology.vertex_neighbors[v][0])) - p0, lf.t1, lf.t2);
-
-    std::vector<int> one_ring = {v};
-    one_ring.insert(one_ring.end(), topology.vertex_neighbors[v].begin(), topology.vertex_neighbors[v].end());
-    std::vector<int> ring2;  // built only when the 1-ring quadratic fit fails
-    struct Candidate {
-      const std::vector<int>* support;
-      bool quadratic;
-      FitKind kind;
-    };
-    const Candidate candidates[] = {{&one_ring, true, FitKind::Quadratic},
-                                    {&ring2, true, FitKind::QuadraticTwoRing},
-                                    {&one_ring, false, FitKind::Linear},
-                                    {&ring2, false, FitKind::LinearTwoRing}};
-    Fit fit;
-    Eigen::VectorXd height;
-    for (const auto& c : candidates) {
-      if (c.support == &ring2 && ring2.empty()) ring2 = two_ring(topology, v);
-      const int n = static_cast<int>(c.support->size());
-      Eigen::VectorXd u(n), w(n);
-      height.resize(n);
-      for (int i = 0; i < n; ++i) {
-        const Vec3 d = Vec3(V.row((*c.support)[i])) - p0;
-        u(i) = d.dot(lf.t1);
-        w(i) = d.dot(lf.t2);
-        height(i) = d.dot(lf.normal);
-      }
-      fit = c.quadratic ? fit_operator<6>(u, w, options.max_condition) : fit_operator<3>(u, w, options.max_condition);
-      lf.condition = fit.condition;
-      if (fit.ok) {
-        lf.support = *c.support;
-        lf.kind = c.kind;
-        break;
-      }
-    }
-    if (!fit.ok) throw std::invalid_argument("vertex " + std::to_string(v) + ": no well-conditioned local fit");
-
-    const bool quadratic = lf.kind == FitKind::Quadratic || lf.kind == FitKind::QuadraticTwoRing;
-    const int row_u = quadratic ? 3 : 0, row_v = quadratic ? 4 : 1;
-    const Eigen::VectorXd w_geom = fit.phi * height;
-    const double hu = w_geom(row_u), hv = w_geom(row_v);
-    // First fundamental form of chi(u,v) = (u, v, h(u,v)) (DESIGN.md note 1: 1 + h_u^2, not the paper's 1 - w1^2).
-    const double E = 1 + hu * hu, Fm = hu * hv, G = 1 + hv * hv, det = E * G - Fm * Fm;
-    const Vec3 chi_u = lf.t1 + hu * lf.normal, chi_v = lf.t2 + hv * lf.normal;
-    // Eq. 6 with f_u = phi_u f, f_v = phi_v f: W_grad = ((G chi_u - F chi_v) phi_u + (E chi_v - F chi_u) phi_v) / det
-    lf.gradient = ((G * chi_u - Fm * chi_v) * fit.phi.row(row_u) + (E * chi_v - Fm * chi_u) * fit.phi.row(row_v)) / det;
-
-    if (quadratic) {
-      // Second fundamental form w.r.t. the graph normal (-h_u, -h_v, 1)/W; curvature positive bending away from it.
-      const double W = std::sqrt(det);
-      Eigen::Matrix2d first, second;
-      first << E, Fm, Fm, G;
-      second << 2 * w_geom(0) / W, w_geom(1) / W, w_geom(1) / W, 2 * w_geom(2) / W;
-      const Eigen::Matrix2d shape = -first.inverse() * second;
-      const double tr = shape.trace(), dt = shape.determinant();
-      const double disc = std::sqrt(std::max(0.0, tr * tr / 4 - dt));
-      lf.k_min = tr / 2 - disc;
-      lf.k_max = tr / 2 + disc;
+    const size_t ring1 = topology.vertex_neighbors[v].size() + 1;
+    if (ring1 >= 6 && !topology.is_boundary_vertex[v]) {
+      total += ring1;
+    } else {
+      two_ring(topology, v, ring);
+      total += ring.size();
     }
   }
-  return fits;
+  return total;
+}
+
+LocalFits local_fits(const Vertices& V, const MeshTopology& topology, const std::vector<Vec3>& normals,
+                     const FitOptions& options, const GradientSink& gradient_sink) {
+  const int n = topology.num_vertices;
+  std::vector<LocalFit> fits(n);
+  auto supports = std::make_shared<Adjacency>();
+  supports->offsets.reserve(n + 1);
+  supports->indices.reserve(expected_support_total(topology));
+  FitScratch scratch;
+  for (int v = 0; v < n; ++v) {
+    LocalFit& fit = fits[v];
+    const std::vector<int>& support =
+        fit_vertex(V, topology, v, normals[v], options, static_cast<bool>(gradient_sink), scratch, fit);
+    supports->indices.insert(supports->indices.end(), support.begin(), support.end());
+    supports->offsets.push_back(static_cast<int>(supports->indices.size()));
+    if (gradient_sink) {
+      fit.support = IndexRange(support.data(), support.data() + support.size());
+      gradient_sink(v, fit, Eigen::Map<const Eigen::Matrix3Xd>(scratch.weights.data(), 3, support.size()));
+    }
+  }
+  // The CSR has stopped growing: point every fit at its row.
+  for (int v = 0; v < n; ++v) fits[v].support = (*supports)[v];
+  return LocalFits(std::move(fits), std::move(supports));
 }
 
 }  // namespace segrefine

@@ -104,3 +104,20 @@ TEST(LocalFit, ConcaveCreaseHasNegativeMinimalCurvature) {
     }
   }
 }
+
+// The supports are views into storage the fits share: a copy outlives the original and still reads them.
+TEST(LocalFit, SupportsSurviveCopies) {
+  const auto mesh = test_meshes::grid(5, 4);
+  LocalFits copy;
+  std::vector<std::vector<int>> expected;
+  {
+    const auto ops = operators_of(mesh);
+    for (const auto& fit : ops.fits) expected.emplace_back(fit.support.begin(), fit.support.end());
+    copy = ops.fits;
+  }
+  ASSERT_EQ(copy.size(), expected.size());
+  for (size_t v = 0; v < copy.size(); ++v) {
+    EXPECT_EQ(std::vector<int>(copy[v].support.begin(), copy[v].support.end()), expected[v]);
+    EXPECT_EQ(copy[v].support.front(), static_cast<int>(v));
+  }
+}

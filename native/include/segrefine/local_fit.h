@@ -2,6 +2,8 @@
 // curvature. Everything here is independent of the mesh's global orientation.
 #pragma once
 
+#include <functional>
+#include <memory>
 #include <vector>
 
 #include "segrefine/mesh_topology.h"
@@ -14,16 +16,39 @@ namespace segrefine {
 enum class FitKind : int { Quadratic = 0, QuadraticTwoRing = 1, Linear = 2, LinearTwoRing = 3 };
 
 struct LocalFit {
-  std::vector<int> support;  // vertex ids; support[0] is the centre vertex
+  IndexRange support;  // vertex ids; support[0] is the centre vertex (a view into the LocalFits holding this fit)
   FitKind kind = FitKind::Quadratic;
   double condition = 1.0;  // 2-norm condition number of the (radius-scaled) design matrix
   Vec3 normal, t1, t2;     // frame: normal from the fan of faces, t1/t2 span the tangent plane
-  // gradient  3 by #support: grad_M f(centre) = gradient * f(support) (Eq. 6-7 with E, F, G of the fitted surface)
-  Eigen::Matrix<double, 3, Eigen::Dynamic> gradient;
   // Principal curvatures of the fitted geometry with respect to `normal`, positive where the surface bends away
   // from the normal (a sphere is positive with outward normals). Zero for linear fits.
   double k_min = 0.0, k_max = 0.0;
 };
+
+// The fits of all vertices, read like a const std::vector<LocalFit>. The supports of all fits live in one CSR
+// array, shared by copies of this object so that every fit's support view stays valid.
+class LocalFits {
+ public:
+  LocalFits() = default;
+  LocalFits(std::vector<LocalFit> fits, std::shared_ptr<const Adjacency> supports)
+      : fits_(std::move(fits)), supports_(std::move(supports)) {}
+  size_t size() const { return fits_.size(); }
+  const LocalFit& operator[](size_t v) const { return fits_[v]; }
+  std::vector<LocalFit>::const_iterator begin() const { return fits_.begin(); }
+  std::vector<LocalFit>::const_iterator end() const { return fits_.end(); }
+
+ private:
+  std::vector<LocalFit> fits_;
+  std::shared_ptr<const Adjacency> supports_;
+};
+
+// Gradient weights of one fit, 3 by #support: grad_M f(centre) = weights * f(support) (Eq. 6-7 with E, F, G of the
+// fitted surface).
+using GradientWeights = Eigen::Ref<const Eigen::Matrix3Xd>;
+
+// Receives every vertex's fit and gradient weights, in vertex order. Both are valid during the call only (the
+// weights are never stored: the operators are assembled from them on the fly).
+using GradientSink = std::function<void(int vertex, const LocalFit& fit, const GradientWeights& weights)>;
 
 // Options of the fits.
 struct FitOptions {
@@ -36,8 +61,12 @@ struct FitOptions {
 // face; callers needing orientation-free results must not depend on it.
 std::vector<Vec3> vertex_normals(const Vertices& V, const Faces& F, const MeshTopology& topology);
 
-// The fit at every vertex.
-std::vector<LocalFit> local_fits(const Vertices& V, const MeshTopology& topology,
-                                 const std::vector<Vec3>& normals, const FitOptions& options = {});
+// The fit at every vertex. The gradient weights are computed only when `gradient_sink` is given.
+LocalFits local_fits(const Vertices& V, const MeshTopology& topology, const std::vector<Vec3>& normals,
+                     const FitOptions& options = {}, const GradientSink& gradient_sink = {});
+
+// Total support size of local_fits, to reserve storage: an upper bound unless an interior vertex with at least 6
+// points in its 1-ring has an ill-conditioned quadratic fit there.
+size_t expected_support_total(const MeshTopology& topology);
 
 }  // namespace segrefine
