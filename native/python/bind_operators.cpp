@@ -7,6 +7,8 @@ namespace py = pybind11;
 
 namespace segrefine::python {
 
+// Each entry point assembles only the operator it returns (OperatorOptions{gradient, divergence}).
+
 void bind_operators(py::module_& m) {
   m.def(
       "gradient_operator",
@@ -16,7 +18,7 @@ void bind_operators(py::module_& m) {
         SparseMatrix G;
         {
           py::gil_scoped_release release;
-          G = build_operators(v, f).gradient;
+          G = build_operators(v, f, {}, OperatorOptions{true, false}).gradient;
         }
         return to_scipy_csr(G);
       },
@@ -31,7 +33,7 @@ void bind_operators(py::module_& m) {
         SparseMatrix D;
         {
           py::gil_scoped_release release;
-          D = build_operators(v, f).divergence;
+          D = build_operators(v, f, {}, OperatorOptions{false, true}).divergence;
         }
         return to_scipy_csr(D);
       },
@@ -46,7 +48,7 @@ void bind_operators(py::module_& m) {
         DifferentialOperators ops;
         {
           py::gil_scoped_release release;
-          ops = build_operators(v, f);
+          ops = build_operators(v, f, {}, OperatorOptions{false, false});  // curvature only
         }
         const auto n = static_cast<py::ssize_t>(ops.fits.size());
         py::array_t<std::int32_t> kind(n);

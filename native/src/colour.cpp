@@ -73,6 +73,8 @@ void check_colours(const Colours& colours, Eigen::Index expected_rows, const cha
 Vector colour_indicator(const Vertices& V, const DifferentialOperators& ops, const Colours& vertex_colours,
                         const ColourOptions& options, double* gamma_used) {
   const int n = ops.topology.num_vertices;
+  if (ops.gradient.rows() != 3 * n)
+    throw std::logic_error("the colour criterion needs the gradient operator (OperatorOptions::gradient)");
   check_colours(vertex_colours, n, "vertex colours");
   if (!(options.gamma >= 0) || !std::isfinite(options.gamma))
     throw std::invalid_argument("colour gamma must be finite and non-negative (0 = automatic)");

@@ -219,3 +219,33 @@ TEST_P(NonOrientable, SameRowsAsAnOrientablePatch) {
 
 INSTANTIATE_TEST_SUITE_P(MoebiusAndKlein, NonOrientable, ::testing::Values(false, true),
                          [](const auto& info) { return info.param ? "KleinBottle" : "MoebiusStrip"; });
+
+// The lean builds skip the matrices they are told to and give the full build's fits and other matrix bit for bit.
+TEST(Operators, LeanBuildsSkipWhatIsNotAsked) {
+  auto mesh = test_meshes::grid(9, 8);
+  test_meshes::jitter_grid(mesh, 9, 8, 0.3, 4);
+  test_meshes::lift(mesh, [](double x, double y) { return 0.3 * std::sin(4 * x) * std::cos(3 * y); });
+  const auto full = build_operators(mesh.V, mesh.F);
+  for (const bool gradient : {false, true})
+    for (const bool divergence : {false, true}) {
+      OperatorOptions which;
+      which.gradient = gradient;
+      which.divergence = divergence;
+      const auto lean = build_operators(mesh.V, mesh.F, {}, which);
+      EXPECT_EQ(lean.gradient.nonZeros() > 0, gradient);
+      EXPECT_EQ(lean.divergence.nonZeros() > 0, divergence);
+      if (gradient) EXPECT_EQ(relative_difference(lean.gradient, full.gradient), 0.0);
+      if (divergence) EXPECT_EQ(relative_difference(lean.divergence, full.divergence), 0.0);
+      ASSERT_EQ(lean.fits.size(), full.fits.size());
+      for (size_t v = 0; v < full.fits.size(); ++v) {
+        const LocalFit &a = lean.fits[v], &b = full.fits[v];
+        EXPECT_EQ(a.kind, b.kind);
+        EXPECT_EQ(std::vector<int>(a.support.begin(), a.support.end()),
+                  std::vector<int>(b.support.begin(), b.support.end()));
+        EXPECT_EQ(a.k_min, b.k_min) << "vertex " << v;
+        EXPECT_EQ(a.k_max, b.k_max) << "vertex " << v;
+        EXPECT_EQ(a.t1, b.t1);
+        EXPECT_EQ(a.normal, b.normal);
+      }
+    }
+}
