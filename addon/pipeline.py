@@ -20,8 +20,8 @@ SCHEMES = ("semi_implicit", "explicit")
 OPTION_SPECS = {
     "criterion": (str, "concavity", None, None),
     "scheme": (str, "explicit", None, None),
-    "band_rings": (int, 7, 1, 100),
-    "reinit_interval": (int, 20, 1, 10000),
+    "band_rings": (int, 5, 1, 100),
+    "reinit_interval": (int, 40, 1, 10000),
     "max_steps": (int, 1000, 1, 1000000),
     "gamma": (float, 0.0, 0.0, math.inf),
     "balloon": (float, 0.0, -math.inf, math.inf),

@@ -191,7 +191,7 @@ void bind_refine(py::module_& m) {
         return out;
       },
       py::arg("V"), py::arg("F"), py::arg("face_labels"), py::kw_only(), py::arg("criterion") = "concavity",
-      py::arg("scheme") = "explicit", py::arg("divergence") = "weak", py::arg("band_rings") = 7, py::arg("reinit_interval") = 20,
+      py::arg("scheme") = "explicit", py::arg("divergence") = "weak", py::arg("band_rings") = 5, py::arg("reinit_interval") = 40,
       py::arg("max_steps") = 1000, py::arg("gamma") = 0.0, py::arg("balloon") = 0.0, py::arg("time_step") = 0.0,
       py::arg("convergence_tolerance") = 0.02, py::arg("single_level_set") = false, py::arg("keep_segments") = false,
       py::arg("vertex_colours") = py::none(), py::arg("corner_colours") = py::none(), py::arg("colour_measure") = "hue",

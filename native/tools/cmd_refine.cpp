@@ -118,8 +118,8 @@ int run_refine(int argc, char** argv) {
       {"--colour-measure", "M", 1, false, "hue (default, the paper's) | lab"},
       {"--gamma", "G", 1, false, "scale of Eq. 5, default automatic"},
       {"--balloon", "NU", 1, false, "balloon force nu (Section 7.1), > 0 grows segments, default 0"},
-      {"--band", "K", 1, false, "narrow band in rings, default 7"},
-      {"--reinit", "K", 1, false, "reinitialise every K steps, default 20"},
+      {"--band", "K", 1, false, "narrow band in rings, default 5"},
+      {"--reinit", "K", 1, false, "reinitialise every K steps, default 40"},
       {"--max-steps", "N", 1, false, "step cap, default 1000"},
       {"--scheme", "S", 1, false, "explicit (default) | semi-implicit"},
       {"--time-step", "DT", 1, false, "time step, default automatic"},
@@ -161,8 +161,8 @@ int run_refine(int argc, char** argv) {
   }
   options.concavity.gamma = options.colour.gamma = parse_double("--gamma", args.value("--gamma", "0"));
   options.flow.balloon = parse_double("--balloon", args.value("--balloon", "0"));
-  options.flow.band_rings = parse_int("--band", args.value("--band", "7"));
-  options.flow.reinit_interval = parse_int("--reinit", args.value("--reinit", "20"));
+  options.flow.band_rings = parse_int("--band", args.value("--band", "5"));
+  options.flow.reinit_interval = parse_int("--reinit", args.value("--reinit", "40"));
   options.flow.max_steps = parse_int("--max-steps", args.value("--max-steps", "1000"));
   options.flow.time_step = parse_double("--time-step", args.value("--time-step", "0"));
   const std::string scheme = args.value("--scheme", "explicit");

@@ -31,8 +31,8 @@ enum class Scheme {
 struct FlowOptions {
   Scheme scheme = Scheme::Explicit;
   Divergence divergence = Divergence::Weak;
-  int band_rings = 7;        // Omega = the k-ring of the curves (Step 2); the paper uses 7
-  int reinit_interval = 20;  // reinitialise to signed distances every k steps (the paper: 20-40)
+  int band_rings = 5;        // Omega = the k-ring of the curves (Step 2); the paper uses 7 (docs/design.md)
+  int reinit_interval = 40;  // reinitialise to signed distances every k steps (the paper: 20-40)
   int max_steps = 1000;      // hard cap (DESIGN.md note 11)
   // Time step; 0 = automatic, from dt_stable = 2 / lambda, lambda the 95th percentile over vertices of Gershgorin
   // bounds on the P1 Laplacian's eigenvalues. Explicit: the paper's rule (1/100 of the squared total curve length)
