@@ -145,7 +145,11 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
   const auto start = thread_seconds();
   RefineResult result;
   RefineReport& report = result.report;
-  const DifferentialOperators ops = build_operators(V, F);
+  // The weak-form flow needs only the fits' curvature (and the colour criterion the gradient); only the paper's
+  // divergence mode evaluates W_grad and W_div in the bands.
+  const bool paper = options.flow.divergence == Divergence::Paper;
+  const DifferentialOperators ops =
+      build_operators(V, F, {}, OperatorOptions{paper || options.criterion == Criterion::Colour, paper});
   const MeshTopology& t = ops.topology;
   check_labels(face_labels, t.num_faces);
   if (options.flow.max_steps < 0) throw std::invalid_argument("max_steps must be non-negative");
