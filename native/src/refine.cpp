@@ -200,6 +200,7 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
   label_components(t, initial_phases, components_before);
   std::vector<std::pair<int, double>> previous_crossings = crossings(extract());
   int quiet_periods = 0, period_steps = 0;
+  double bare_seconds = 0, bare_overhead = 0;
   std::vector<int> vanished_at(num_phases, -1);  // step at which each phase was first seen empty
   report.reason = "step cap";
   for (int step = 1; step <= options.flow.max_steps; ++step) {
@@ -213,6 +214,10 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
     // End of a period: convergence test (DESIGN.md note 11), progress, then Step 1 again. The crossings' motion is
     // compared with the tolerance scaled by the period's duration, relative to reinit_interval steps of h^2, so
     // the small explicit steps are not mistaken for convergence.
+    // The yardstick of a step's cost: one bare operator pass over this period's bands (excluded from the timings).
+    const auto bare_start = thread_seconds();
+    bare_seconds += flow.bare_product_seconds(1) * period_steps;
+    bare_overhead += seconds_since(bare_start);
     const auto period_start = thread_seconds();
     const ZeroLevelSet current = extract();
     const auto now_crossings = crossings(current);
@@ -248,10 +253,10 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
       report.max_band_size = std::max(report.max_band_size, flow.band_size());
     }
   }
-  report.seconds_flow = seconds_since(flow_start);
+  report.seconds_flow = seconds_since(flow_start) - bare_overhead;
   report.band_rebuilds = flow.band_rebuilds();
   report.mass_scaled_vertices = flow.mass_scaled_vertices();
-  report.seconds_bare_product = flow.bare_product_seconds(20);
+  report.seconds_bare_product = report.steps > 0 ? bare_seconds / report.steps : flow.bare_product_seconds(1);
 
   // Output: curves, vertex and face labels in the caller's labels, topology events.
   const auto output_start = thread_seconds();

@@ -58,7 +58,7 @@ struct RefineReport {
   double seconds_steps = 0;         // parts of seconds_flow: flow steps, reinitialisations, and the end-of-period
   double seconds_reinitialise = 0;  // work (curve extraction, convergence test, energy, progress callback)
   double seconds_periods = 0;
-  double seconds_bare_product = 0;  // one bare band operator pass at the end (LevelSetFlow::bare_product_seconds)
+  double seconds_bare_product = 0;  // one bare band operator pass, averaged like the steps
   int band_size = 0;  // vertices in the bands at the end (largest over the run in max_band_size)
   int max_band_size = 0;
   int reinitialisations = 0;
