@@ -185,8 +185,11 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
 
   LevelSetFlow flow(V, F, ops, g, initial_phases, num_phases, options.flow, balloon_phase);
   auto extract = [&]() {
-    return extract_zero_level_set(V, F, t, flow.vertex_phases(),
-                                  [&](int v, int phase) { return flow.phi(v, phase); });
+    // Every vertex next to another phase lies in a band: on large meshes the extraction looks only there, so it
+    // costs O(band), not O(mesh). A plain edge scan is faster while the bands cover much of the mesh.
+    const bool small_band = 4 * static_cast<int64_t>(flow.band_size()) < t.num_vertices;
+    return extract_zero_level_set(V, F, t, flow.vertex_phases(), [&](int v, int phase) { return flow.phi(v, phase); },
+                                  small_band ? &flow.band_vertices() : nullptr);
   };
   report.energy_before = curve_energy(extract(), F, g);
   report.time_step = flow.time_step();

@@ -56,22 +56,42 @@ Vec3 junction_barycentric(const Faces& F, int face, int a, int b, int c, const s
 }  // namespace
 
 ZeroLevelSet extract_zero_level_set(const Vertices& V, const Faces& F, const MeshTopology& t,
-                                    const IntVector& vertex_labels, const std::function<double(int, int)>& phi) {
+                                    const IntVector& vertex_labels, const std::function<double(int, int)>& phi,
+                                    const std::vector<int>* vertices) {
   if (vertex_labels.size() != t.num_vertices)
     throw std::invalid_argument("extract_zero_level_set: vertex_labels must have one entry per vertex");
-  for (int v = 0; v < t.num_vertices; ++v)
+  auto check = [&](int v) {
     if (vertex_labels[v] < -1)
       throw std::invalid_argument("extract_zero_level_set: vertex " + std::to_string(v) + " has label " +
                                   std::to_string(vertex_labels[v]) + " (labels are >= 0, or -1 for unlabelled)");
-  const int num_edges = static_cast<int>(t.edges.rows());
+  };
+
+  // Crossed edges (ends of different labels), sorted: from the given vertices' faces, or from every edge.
+  std::vector<int> crossed_edges;
+  if (vertices) {
+    for (int v : *vertices) {
+      check(v);
+      for (int w : t.vertex_neighbors[v])
+        if (w > v && vertex_labels[w] != vertex_labels[v]) crossed_edges.push_back(t.edge_between(v, w));
+    }
+    std::sort(crossed_edges.begin(), crossed_edges.end());
+  } else {
+    for (int v = 0; v < t.num_vertices; ++v) check(v);
+    for (int e = 0; e < static_cast<int>(t.edges.rows()); ++e)
+      if (vertex_labels[t.edges(e, 0)] != vertex_labels[t.edges(e, 1)]) crossed_edges.push_back(e);
+  }
+  // Node n is crossed_edges[n]; -1 for an edge that is not crossed.
+  auto edge_node = [&](int e) {
+    const auto it = std::lower_bound(crossed_edges.begin(), crossed_edges.end(), e);
+    return it != crossed_edges.end() && *it == e ? static_cast<int>(it - crossed_edges.begin()) : -1;
+  };
 
   // Edge nodes, in edge order.
   std::vector<Node> nodes;
-  std::vector<int> edge_node(num_edges, -1);
-  for (int e = 0; e < num_edges; ++e) {
+  nodes.reserve(crossed_edges.size());
+  for (int e : crossed_edges) {
     const int u = t.edges(e, 0), w = t.edges(e, 1);
     const int a = vertex_labels[u], b = vertex_labels[w];
-    if (a == b) continue;
     // d = phi_a - phi_b is <= 0 at u (phase a) and >= 0 at w (phase b).
     const double du = phi(u, a) - phi(u, b), dw = phi(w, a) - phi(w, b);
     const double s = du == dw ? 0.5 : std::clamp(du / (du - dw), 0.0, 1.0);
@@ -88,7 +108,6 @@ ZeroLevelSet extract_zero_level_set(const Vertices& V, const Faces& F, const Mes
     node.point.edge = e;
     node.point.edge_t = s;
     node.point.xyz = (1 - s) * Vec3(V.row(u)) + s * Vec3(V.row(w));  // exactly on the edge
-    edge_node[e] = static_cast<int>(nodes.size());
     nodes.push_back(node);
   }
   const int num_edge_nodes = static_cast<int>(nodes.size());
@@ -111,7 +130,7 @@ ZeroLevelSet extract_zero_level_set(const Vertices& V, const Faces& F, const Mes
       std::array<int, 3> crossed;
       int count = 0;
       for (int k = 0; k < 3; ++k)
-        if (edge_node[t.face_edges(f, k)] >= 0) crossed[count++] = edge_node[t.face_edges(f, k)];
+        if (const int node = edge_node(t.face_edges(f, k)); node >= 0) crossed[count++] = node;
       if (*std::min_element(crossed.begin(), crossed.begin() + count) != n) continue;
       if (count == 2) {
         connect(crossed[0], crossed[1]);
@@ -131,7 +150,7 @@ ZeroLevelSet extract_zero_level_set(const Vertices& V, const Faces& F, const Mes
     result.junctions.push_back(node.point);
     const int id = static_cast<int>(nodes.size());
     nodes.push_back(node);
-    for (int k = 0; k < 3; ++k) connect(edge_node[t.face_edges(f, k)], id);
+    for (int k = 0; k < 3; ++k) connect(edge_node(t.face_edges(f, k)), id);
   }
 
   // Walk the network: open curves from every end (mesh-boundary points and junctions), then the closed loops.

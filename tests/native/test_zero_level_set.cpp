@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -187,4 +188,44 @@ TEST(ZeroLevelSet, UnlabelledIsAPhaseOnAClosedMesh) {
   IntVector bad = labels;
   bad[0] = -2;
   EXPECT_THROW(extract_zero_level_set(mesh.V, mesh.F, t, bad, [](int, int) { return 0.0; }), std::invalid_argument);
+}
+
+TEST(ZeroLevelSet, RestrictedToTheVerticesAtTheBoundariesGivesTheSameNetwork) {
+  // Three sectors plus a disc: junctions, open and closed curves. Looking only at the vertices next to another
+  // label must give exactly the network the full edge scan gives.
+  const int n = 30;
+  auto mesh = test_meshes::grid(n, n);
+  test_meshes::jitter_grid(mesh, n, n, 0.2, 5);
+  const auto t = build_topology(mesh.V, mesh.F);
+  auto phi = [&](int v, int k) {
+    const Vec3 x = mesh.V.row(v);
+    if (k == 3) return 6 * ((x - Vec3(0.75, 0.75, 0)).norm() - 0.15);  // a disc of radius ~0.09 in sector 0
+    return -std::cos(2 * M_PI * k / 3) * (x.x() - 0.4) - std::sin(2 * M_PI * k / 3) * (x.y() - 0.4);
+  };
+  IntVector labels(t.num_vertices);
+  std::vector<int> near;
+  for (int v = 0; v < t.num_vertices; ++v) {
+    labels[v] = 0;
+    for (int k = 1; k < 4; ++k)
+      if (phi(v, k) < phi(v, labels[v])) labels[v] = k;
+  }
+  for (int v = 0; v < t.num_vertices; ++v)
+    for (int w : t.vertex_neighbors[v])
+      if (labels[w] != labels[v]) {
+        near.push_back(v);
+        break;
+      }
+  const auto all = extract_zero_level_set(mesh.V, mesh.F, t, labels, phi);
+  const auto restricted = extract_zero_level_set(mesh.V, mesh.F, t, labels, phi, &near);
+  ASSERT_GE(all.curves.size(), 4u);
+  EXPECT_EQ(all.junctions.size(), 1u);
+  EXPECT_EQ(std::count_if(all.curves.begin(), all.curves.end(), [](const Curve& c) { return c.closed; }), 1);
+  ASSERT_EQ(all.junctions.size(), restricted.junctions.size());
+  ASSERT_EQ(all.curves.size(), restricted.curves.size());
+  for (size_t c = 0; c < all.curves.size(); ++c) {
+    ASSERT_EQ(all.curves[c].points.size(), restricted.curves[c].points.size());
+    EXPECT_EQ(all.curves[c].closed, restricted.curves[c].closed);
+    for (size_t i = 0; i < all.curves[c].points.size(); ++i)
+      EXPECT_EQ(all.curves[c].points[i].xyz, restricted.curves[c].points[i].xyz);
+  }
 }

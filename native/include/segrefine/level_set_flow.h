@@ -83,7 +83,8 @@ class LevelSetFlow {
   // Level-set value of `phase` at vertex v; far from the phase's boundary, -/+ the band's reach.
   double phi(int v, int phase) const;
   int num_phases() const { return num_phases_; }
-  // Vertices in at least one band.
+  // Vertices in at least one band, sorted; they include every vertex with a neighbour in another phase.
+  const std::vector<int>& band_vertices() const { return band_vertices_; }
   int band_size() const { return static_cast<int>(band_vertices_.size()); }
   // Vertices slowed by selective mass scaling in the explicit scheme (their steady state is unchanged).
   int mass_scaled_vertices() const { return mass_scaled_; }

@@ -41,9 +41,13 @@ struct ZeroLevelSet {
 // interpolation of phi_a - phi_b along the edge (clamped into it). A face whose corners carry three phases holds a
 // junction where phi_a = phi_b = phi_c for the linear interpolants over the face, solved in barycentric coordinates
 // and clamped into the face (negative coordinates set to 0, then normalised; the centroid if the system is singular),
-// joined to the three edge points. Cost: O(#E) label comparisons plus O(curve length) work.
+// joined to the three edge points.
+//   vertices       optional: a set holding every vertex that has a neighbour of another label (e.g. the narrow
+//                  bands); only edges at these vertices are examined. nullptr = all edges.
+// Cost: O(#E) label comparisons (O(#vertices log) with `vertices`) plus O(curve length log) work.
 ZeroLevelSet extract_zero_level_set(const Vertices& V, const Faces& F, const MeshTopology& t,
-                                    const IntVector& vertex_labels, const std::function<double(int, int)>& phi);
+                                    const IntVector& vertex_labels, const std::function<double(int, int)>& phi,
+                                    const std::vector<int>* vertices = nullptr);
 
 // Total length of the polyline (including the closing segment of a closed curve).
 double curve_length(const Curve& curve);
