@@ -69,6 +69,7 @@ LevelSetFlow::LevelSetFlow(const Vertices& V, const Faces& F, const Differential
   mass_scaling_ = options.scheme == Scheme::Explicit && options.divergence == Divergence::Weak && options.time_step == 0;
   if (mass_scaling_)
     for (Eigen::Index v = 0; v < row_bound_.size(); ++v) mass_scaled_ += dt_ * row_bound_(v) > kMassScaling;
+  bands_.resize(num_phases);
   reinitialise();
 }
 
@@ -163,34 +164,26 @@ void LevelSetFlow::reinitialise() {
   const bool all = !initialised_;  // an exhausted band has its phase marked as moved (project)
   band_exhausted_ = false;
   bool rebuilt = all;
-  std::vector<Band> kept;
-  kept.reserve(num_phases_);  // Band is expensive to copy, and vector growth would copy it
-  std::vector<char> has_band(num_phases_, 0);
-  for (auto& band : bands_)
-    if (!all && !crossing[band.phase].empty() && !phase_moved_[band.phase]) {
-      has_band[band.phase] = 1;
-      kept.push_back(std::move(band));
-    } else {
-      rebuilt = true;
-    }
+  // Bands stay in place, one slot per phase (Eigen 3.4's SparseMatrix has no move constructor: moving a band
+  // would copy its operators).
   for (int p = 0; p < num_phases_; ++p) {
-    if (has_band[p] || crossing[p].empty()) continue;  // no boundary: the phase fills its components or vanished
-    Band band;
+    Band& band = bands_[p];
+    const bool has_band = !band.vertices.empty();
+    if (has_band && !all && !crossing[p].empty() && !phase_moved_[p]) continue;
+    if (has_band || !crossing[p].empty()) rebuilt = true;
+    band = Band();  // an empty band is cheap to copy
     band.phase = p;
+    if (crossing[p].empty()) continue;  // no boundary: the phase fills its components or vanished
     std::vector<int> seeds;
     for (const auto& [v, value] : corner_values[p]) seeds.push_back(v);
     build_band(band, seeds);
-    kept.push_back(std::move(band));
-    rebuilt = true;
     ++rebuilds_;
   }
-  if (rebuilt) {
+  if (rebuilt)
     for (int v : band_vertices_) band_slot_[v] = -1;
-    std::sort(kept.begin(), kept.end(), [](const Band& a, const Band& b) { return a.phase < b.phase; });
-  }
-  bands_ = std::move(kept);
   std::fill(phase_moved_.begin(), phase_moved_.end(), 0);
   for (auto& band : bands_) {
+    if (band.vertices.empty()) continue;
     const int p = band.phase;
     for (const auto& [v, value] : corner_values[p]) phi_scratch_(v) = value;
     for (int v : band.vertices) active_[v] = 1;
@@ -508,7 +501,8 @@ void LevelSetFlow::project() {
 }
 
 void LevelSetFlow::step() {
-  for (auto& band : bands_) evolve(band);
+  for (auto& band : bands_)
+    if (band.updated_rows > 0) evolve(band);
   project();
 }
 
@@ -527,6 +521,7 @@ double LevelSetFlow::bare_product_seconds(int repeats) const {
   const double start = thread_seconds();
   for (int r = 0; r < repeats; ++r)
     for (const auto& band : bands_) {
+      if (band.updated_rows == 0) continue;
       const SparseMatrix& flux_op = options_.divergence == Divergence::Paper ? band.G : band.flux;
       band.work.grad.noalias() = flux_op * band.phi;
       band.work.div.noalias() = band.divergence * band.work.grad;
