@@ -133,7 +133,6 @@ def evaluate_model(native, psb, model, max_steps, scheme_model):
             out0 = native.refine(V, F, labels[name], max_steps=0)
             base[name] = (curve_measures(out0["curves"], trees, h),
                           scores(native, V, F, out0["face_labels"], truths)["CD"], len(np.unique(out0["face_labels"])))
-        start = time.perf_counter()
         try:
             out = native.refine(V, F, labels[name], max_steps=max_steps, **options)
         except RuntimeError as error:
@@ -141,14 +140,14 @@ def evaluate_model(native, psb, model, max_steps, scheme_model):
             records.append({"model": model, "input": name, "run": run,
                             "faces": len(F), "error": str(error)})
             continue
-        seconds = time.perf_counter() - start
         report = out["report"]
+        seconds = report["seconds"]["total"]  # the engine's CPU seconds: two models run at once here
         kinds = [e["kind"] for e in report["events"]]
         before_curves, cd_converted, segments_converted = base[name]
         after_curves = curve_measures(out["curves"], trees, h)
         rec = {
             "model": model, "input": name, "run": run,
-            "faces": len(F), "seconds": seconds, "reinit_seconds": report["seconds"].get("reinitialise", np.nan),
+            "vertices": len(V), "faces": len(F), "seconds": seconds, "reinit_seconds": report["seconds"].get("reinitialise", np.nan),
             "reinitialisations": report.get("reinitialisations"), "steps": report["steps"],
             "converged": bool(report["converged"]), "reason": report.get("reason", ""),
             "time_step_h2": report.get("time_step", np.nan) / h ** 2,
@@ -287,9 +286,25 @@ def write_tables(records, failed, out_dir, n_models):
                     f"{mean(rows, lambda r: r['steps']):.0f} | {sum(not r['converged'] for r in rows)}/{len(rows)} | "
                     f"{mean(rows, lambda r: r['seconds']):.1f} | {mean(rows, lambda r: r['reinit_seconds']):.1f} | "
                     f"{sum(r['segments_after'] for r in rows)} |\n")
+    lines.append(time_by_size(records))
     for r in failed:
         lines.append(f"\nFailed: model {r['model']}, {r['input']}, {r['run']}: {r['error']}\n")
     (out_dir / "evaluation_tables.md").write_text("".join(lines))
+
+
+def time_by_size(records):
+    """Engine CPU seconds (precompute included) of the default runs, by mesh size: the 0.5 s target of issue 3."""
+    rows = [r for r in records if r["run"] == "explicit" and "vertices" in r]
+    lines = ["\n## Engine time by mesh size (default explicit runs, all four inputs; CPU s, precompute included)\n\n"
+             "| vertices | runs | median s | max s | under 0.5 s | converged |\n|---|---|---|---|---|---|\n"]
+    for low, high in [(0, 10_000), (10_000, 30_000), (30_000, 10**9)]:
+        sub = [r for r in rows if low <= r["vertices"] < high]
+        if sub:
+            t = np.array([r["seconds"] for r in sub])
+            lines.append(f"| {low // 1000}K-{'' if high > 10**8 else f'{high // 1000}K'} | {len(sub)} | "
+                         f"{np.median(t):.2f} | {t.max():.2f} | {int((t < 0.5).sum())} | "
+                         f"{sum(r['converged'] for r in sub)} |\n")
+    return "".join(lines)
 
 
 def plot(records, path):
@@ -319,7 +334,7 @@ def plot(records, path):
                 f"{steps} steps; < 0 = better)")
     axes[1].set(xlabel="distance before (h)", ylabel="after - before (h)",
                 title="curve distance to nearest human cut: change")
-    axes[2].set(xlabel="faces", ylabel="seconds per refinement (shared machine)", yscale="log",
+    axes[2].set(xlabel="faces", ylabel="CPU seconds per refinement", yscale="log",
                 title=f"refinement time, explicit, {steps} steps")
     axes[3].set(xlabel="model id (undefined CD: one segment)", ylabel="CD after - CD before",
                 title="schemes, input SDF l0.26")

@@ -493,7 +493,7 @@ void LevelSetFlow::project() {
       if (band_phase != phase && band_phase != old_phase) continue;
       const int depth = bands_[entry_band_[e]].depth[entry_local_[e]];
       if (depth >= 2) phase_moved_[band_phase] = 1;
-      if (depth >= rings - 3) band_exhausted_ = true;
+      if (depth >= rings - 2) band_exhausted_ = true;
     }
   }
   // Committed after the sweep, so "reached" looks at the phases before this step.

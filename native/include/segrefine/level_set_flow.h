@@ -74,7 +74,7 @@ class LevelSetFlow {
   void reinitialise();
   // One time step of every phase, then the projection.
   void step();
-  // True when a vertex near the outer rings of a band changed phase: reinitialise before the next step.
+  // True when a vertex on the last evolved ring of a band changed phase: reinitialise before the next step.
   bool band_exhausted() const { return band_exhausted_; }
 
   const IntVector& vertex_phases() const { return vertex_phases_; }
