@@ -56,3 +56,12 @@ if(SEGREFINE_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# Micro-benchmarks (bench/native), built only on request (`ninja segrefine_bench`) and kept out of ctest.
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(segrefine_bench EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/bench/native/fmm_speed.cpp)
+  target_link_libraries(segrefine_bench PRIVATE segrefine_core benchmark::benchmark)
+  target_include_directories(segrefine_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/native)
+  target_compile_definitions(segrefine_bench PRIVATE SEGREFINE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

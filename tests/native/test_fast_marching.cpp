@@ -244,3 +244,42 @@ TEST(FastMarching, ObtuseTrianglesDoNotUndershoot) {
     }
   }
 }
+
+// The narrow-band reinitialisation passes the march one seed per (face, corner), unsorted and with repeats, and
+// relies on the march keeping the smallest: it must match marching from zero_set_seeds' sorted, unique seeds, bit for
+// bit, on a band (active mask) around the crossed faces, and leave the workspace reusable.
+TEST(FastMarching, NarrowBandReinitialisationMatchesMarchingFromZeroSetSeeds) {
+  const int n = 40;
+  auto mesh = test_meshes::grid(n, n);
+  test_meshes::jitter_grid(mesh, n, n, 0.3, 9);
+  const auto t = build_topology(mesh.V, mesh.F);
+  Vector phi(t.num_vertices);
+  for (int v = 0; v < t.num_vertices; ++v) phi[v] = (Vec3(mesh.V.row(v)) - Vec3(0.5, 0.5, 0)).norm() - 0.3;
+  std::vector<int> crossed, corners;
+  for (int f = 0; f < t.num_faces; ++f) {
+    const double lo = std::min({phi[mesh.F(f, 0)], phi[mesh.F(f, 1)], phi[mesh.F(f, 2)]});
+    const double hi = std::max({phi[mesh.F(f, 0)], phi[mesh.F(f, 1)], phi[mesh.F(f, 2)]});
+    if (lo >= 0 || hi <= 0) continue;
+    crossed.push_back(f);
+    for (int k = 0; k < 3; ++k) corners.push_back(mesh.F(f, k));
+  }
+  std::vector<char> active(t.num_vertices, 0);
+  for (int v : k_ring(t, corners, 8)) active[v] = 1;
+  const Vector expected =
+      fast_marching(mesh.V, mesh.F, t, zero_set_seeds(mesh.V, mesh.F, phi, &crossed), INFINITY, &active);
+  Vector d = Vector::Constant(t.num_vertices, INFINITY);
+  std::vector<int> touched;
+  FastMarchingWorkspace workspace;
+  for (int round = 0; round < 2; ++round) {
+    distance_to_zero_set(mesh.V, mesh.F, t, phi, &crossed, INFINITY, &active, d, touched, workspace);
+    int reached = 0;
+    for (int v = 0; v < t.num_vertices; ++v) {
+      EXPECT_EQ(d[v], expected[v]) << "vertex " << v;
+      reached += std::isfinite(expected[v]);
+      if (!active[v]) EXPECT_EQ(d[v], INFINITY) << "vertex " << v;
+    }
+    EXPECT_EQ(static_cast<int>(touched.size()), reached);
+    EXPECT_GT(reached, static_cast<int>(corners.size()) / 3);
+    for (int v : touched) d[v] = INFINITY;
+  }
+}

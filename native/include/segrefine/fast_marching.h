@@ -13,8 +13,10 @@ namespace segrefine {
 // Scratch memory reused across calls so that a narrow-band march costs O(band log band), not O(#V). Sized on first
 // use; every call leaves it in its initial state (only the entries it touched are reset).
 struct FastMarchingWorkspace {
-  std::vector<char> state;                   // #V per-vertex marching state (far / fixed seed / tentative / accepted)
-  std::vector<std::pair<double, int>> heap;  // (tentative distance, vertex), a binary min-heap with stale entries
+  std::vector<char> state;                    // #V per-vertex marching state (far / fixed seed / tentative / accepted)
+  std::vector<std::pair<double, int>> heap;   // (tentative distance, vertex), a binary min-heap, one entry a vertex
+  std::vector<int> heap_slot;                 // #V, position in heap of each vertex in it (stale elsewhere)
+  std::vector<std::pair<int, double>> seeds;  // distance_to_zero_set's seeds, unsorted (the march keeps the smallest)
 };
 
 // Distances from seed vertices by fast marching.
