@@ -9,12 +9,12 @@ each waist and are jagged by up to +-2 rings per tube column (fixed seed). The c
 waists. The band therefore grows with nv (tube circumference) and not with nu (torus length), which is how the
 "band, not mesh" part varies the mesh at a fixed band.
 
-Every number comes from the engine's own report (`report.seconds`, wall clock inside the C++ core):
+Every number comes from the engine's own report (`report.seconds`, CPU time of the engine's thread):
 per step = seconds.steps / steps; reinitialisation = seconds.reinitialise / reinitialisations; period = the
-per-period bookkeeping (curve extraction over the whole mesh, motion and energy) per period; bare = seconds.bare_product,
-one pass of the band operators (gradient then divergence, one sparse product each per phase) at the end of the run.
-Ratios are taken within one run. Totals are also given as CPU time of the call (time.process_time; the
-engine is single-threaded), since the shared machine stretches wall time; 'busy' = CPU / wall. Sizes run in their own processes, so ru_maxrss is that size's peak.
+per-period bookkeeping (curve extraction, motion and energy) per period; bare = seconds.bare_product, one pass of
+the band operators (flux then divergence, one sparse product each per phase), measured once per period on that
+period's bands and averaged over the steps. Ratios are taken within one run. 'cpu' is the whole call
+(time.process_time) and 'busy' = CPU / wall. Sizes run in their own processes, so ru_maxrss is that size's peak.
 """
 import argparse
 import json
@@ -85,8 +85,7 @@ def run(sr, V, F, labels, **options):
     start, start_cpu = time.perf_counter(), time.process_time()
     result = sr.refine(V, F, labels, **options)
     out = summary(result["report"], time.perf_counter() - start)
-    # The report's seconds are wall clock; on a loaded machine CPU time of the (single-threaded) call is the fairer
-    # total. busy = cpu / wall is how much of the wall time the process actually ran.
+    # busy = cpu / wall is how much of the wall time the process actually ran.
     out["cpu"] = time.process_time() - start_cpu
     out["busy"] = min(1.0, out["cpu"] / out["wall"])
     return out
@@ -188,7 +187,7 @@ def read_seg(path):
 
 def part_psb(sr, args):
     print("\n## PSB meshes refined from their SDF segmentation (CGAL_SDF_k5_l0.26), best of "
-          f"{args.repeats} CPU time, precompute included (file reading excluded); the breakdown is the report's wall clock")
+          f"{args.repeats} CPU time, precompute included (file reading excluded); the breakdown is the report's CPU seconds")
     rows = []
     seg_dir = PSB / "seg" / "CGAL_SDF_k5_l0.26"
     for mid in args.psb:
@@ -281,14 +280,16 @@ def main():
         args.mesh_nu = [n for n in args.mesh_nu if n * args.mesh_nv < 400_000]
     sr = import_module(args.build)
     results = {}
+    # First, while this process is small: Linux carries ru_maxrss across fork and exec, so a child started after
+    # the 1M-vertex mesh part would report this process's peak as its own.
+    if "sizes" in args.parts:
+        results["sizes"] = part_sizes(args)
     if "band" in args.parts:
         results["band"] = part_band(sr, args)
     if "mesh" in args.parts:
         results["mesh"] = part_mesh(sr, args)
     if "psb" in args.parts:
         results["psb"] = part_psb(sr, args)
-    if "sizes" in args.parts:
-        results["sizes"] = part_sizes(args)
     if "band" in args.parts or "mesh" in args.parts:
         plot(results, pathlib.Path(args.out))
     if args.json:
