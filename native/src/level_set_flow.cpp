@@ -2,7 +2,6 @@
 
 #include <Eigen/Geometry>
 
-#include "segrefine/bicgstab.h"
 #include "segrefine/cpu_clock.h"
 
 #include <algorithm>
@@ -294,10 +293,12 @@ void LevelSetFlow::build_band(Band& band, const std::vector<int>& seeds) {
     band.flux.resize(3 * static_cast<Eigen::Index>(faces.size()), static_cast<Eigen::Index>(band.vertices.size()));
     band.flux.setFromTriplets(flux.begin(), flux.end());
     std::vector<Eigen::Triplet<double>> mass;
+    band.lumped.resize(band.updated_rows);
     for (int i = 0; i < band.updated_rows; ++i) {
       const int v = band.vertices[i];
       double lumped = 0;
       for (int f : t.vertex_faces[v]) lumped += area[face_index_[f]] / 3;
+      band.lumped(i) = lumped;
       for (int f : t.vertex_faces[v]) mass.emplace_back(i, face_index_[f], area[face_index_[f]] / 3 / lumped);
       // Selective mass scaling: a vertex too stiff for the explicit step gets a larger lumped mass.
       if (mass_scaling_) lumped *= std::max(1.0, dt_ * row_bound_(v) / kMassScaling);
@@ -362,7 +363,7 @@ void LevelSetFlow::evolve(Band& band) {
       return;
     }
   }
-  throw std::runtime_error("semi-implicit step: BiCGSTAB did not converge even with 8 substeps; try the explicit "
+  throw std::runtime_error("semi-implicit step: the linear solver did not converge even with 8 substeps; try the explicit "
                            "scheme");
 }
 
@@ -439,7 +440,20 @@ bool LevelSetFlow::advance(Band& band, double dt) {
     w.inverse_diagonal(i) = 1 / (1 - dt * w.norm(i) * a);
   }
   w.update = band.phi.head(updated);
-  const SolveReport solve = bicgstab(apply_M, w.inverse_diagonal, w.rhs, w.update, 1e-6, 300, w.solver);
+  SolveReport solve;
+  if (paper) {
+    solve = bicgstab(apply_M, w.inverse_diagonal, w.rhs, w.update, 1e-6, 300, w.solver);
+  } else {
+    // Rows scaled by S = M / norm: S (I - dt A_uu) = S + dt P_u^T diag(area g / Q) P_u, symmetric positive definite.
+    w.scale = band.lumped.cwiseQuotient(w.norm);
+    w.rhs.array() *= w.scale.array();
+    w.inverse_diagonal.array() /= w.scale.array();
+    auto apply_scaled = [&](const Vector& x, Vector& y) {
+      apply_M(x, y);
+      y.array() *= w.scale.array();
+    };
+    solve = conjugate_gradient(apply_scaled, w.inverse_diagonal, w.rhs, w.update, 1e-6, 300, w.solver);
+  }
   last_solver_iterations_ = std::max(last_solver_iterations_, solve.iterations);
   return solve.converged && w.update.allFinite();
 }

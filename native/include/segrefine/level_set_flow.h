@@ -9,7 +9,7 @@
 
 #include <vector>
 
-#include "segrefine/bicgstab.h"
+#include "segrefine/krylov.h"
 #include "segrefine/fast_marching.h"
 #include "segrefine/operators.h"
 
@@ -24,7 +24,7 @@ enum class Divergence {
 };
 
 enum class Scheme {
-  SemiImplicit,  // (I - dt A(U^n)) U^{n+1} = U^n over the band, BiCGSTAB (DESIGN.md note 6)
+  SemiImplicit,  // (I - dt A(U^n)) U^{n+1} = U^n over the band, by conjugate gradients (DESIGN.md note 6)
   Explicit,      // U^{n+1} = U^n + dt A(U^n) U^n, the paper's scheme
 };
 
@@ -91,7 +91,7 @@ class LevelSetFlow {
   // Phase bands built, the first builds included.
   int band_rebuilds() const { return rebuilds_; }
   double time_step() const { return dt_; }
-  // Most BiCGSTAB iterations any semi-implicit solve needed so far.
+  // Most Krylov iterations any semi-implicit solve needed so far.
   int solver_iterations() const { return last_solver_iterations_; }
   // Semi-implicit steps that had to be split into substeps.
   int solver_retries() const { return solver_retries_; }
@@ -114,10 +114,11 @@ class LevelSetFlow {
     // diag(area), face_mass = (A_f / 3) / M_i from the faces to the updated rows. flux_g = g at the flux points.
     SparseMatrix G, flux, divergence, face_mass;
     Vector flux_g;
+    Vector lumped;  // Weak: the lumped area M_i of each updated row, unscaled
     // Per-step buffers, reused so that a step allocates nothing.
     struct Work {
-      Vector grad, face_q, weight, norm, div, update, full, rhs, inverse_diagonal;
-      BicgstabWorkspace solver;
+      Vector grad, face_q, weight, norm, div, update, full, rhs, inverse_diagonal, scale;
+      KrylovWorkspace solver;
     };
     mutable Work work;
     Vector phi, phi_at_reinitialise;
