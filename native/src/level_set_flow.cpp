@@ -383,17 +383,20 @@ bool LevelSetFlow::advance(Band& band, double dt) {
   // |grad phi| at the updated vertices (Eq. 4).
   const bool explicit_step = options_.scheme == Scheme::Explicit;
   w.grad.noalias() = flux_op * band.phi;
-  if (!explicit_step) w.weight.resize(3 * points);
-  if (!paper) w.face_q.resize(points);
-  w.norm.resize(updated);
-  for (Eigen::Index p = 0; p < points; ++p) {
-    const double length = std::sqrt(w.grad.segment<3>(3 * p).squaredNorm() + eps2);
-    const double weight = band.flux_g(p) / length;
-    if (explicit_step) w.grad.segment<3>(3 * p) *= weight;
-    else w.weight.segment<3>(3 * p).setConstant(weight);
-    if (!paper) w.face_q(p) = length;
-    else if (p < updated) w.norm(p) = length;
+  // Q and g / Q at every flux point, as whole-array passes: one square root and one division per point, which
+  // stall the pipeline when taken one point at a time, vectorise this way.
+  using Points = Eigen::Map<Eigen::Matrix<double, 3, Eigen::Dynamic>>;
+  Points grad(w.grad.data(), 3, points);
+  w.face_q = (grad.colwise().squaredNorm().transpose().array() + eps2).sqrt();
+  w.point_weight = band.flux_g.cwiseQuotient(w.face_q);
+  if (explicit_step) {
+    grad.array().rowwise() *= w.point_weight.transpose().array();
+  } else {
+    w.weight.resize(3 * points);
+    Points(w.weight.data(), 3, points).rowwise() = w.point_weight.transpose();
   }
+  w.norm.resize(updated);
+  if (paper) w.norm = w.face_q.head(updated);
   if (!paper) {
     // |grad phi| at vertex i: the area-weighted mean of the face gradients' Q around it (first order, like the
     // P1 flux). A harmonic mean (the lumped mass of Walkington's scheme) is smaller wherever a face straddles a

@@ -117,7 +117,7 @@ class LevelSetFlow {
     Vector lumped;  // Weak: the lumped area M_i of each updated row, unscaled
     // Per-step buffers, reused so that a step allocates nothing.
     struct Work {
-      Vector grad, face_q, weight, norm, div, update, full, rhs, inverse_diagonal, scale;
+      Vector grad, face_q, point_weight, weight, norm, div, update, full, rhs, inverse_diagonal, scale;
       KrylovWorkspace solver;
     };
     mutable Work work;
