@@ -78,6 +78,8 @@ py::dict report_to_dict(const RefineReport& r) {
   d["reinitialisations"] = r.reinitialisations;
   d["band_rebuilds"] = r.band_rebuilds;
   d["mass_scaled_vertices"] = r.mass_scaled_vertices;
+  d["solver_iterations"] = r.solver_iterations;
+  d["solver_retries"] = r.solver_retries;
   d["time_step"] = r.time_step;
   d["gamma"] = r.gamma;
   d["mean_edge_length"] = r.mean_edge_length;

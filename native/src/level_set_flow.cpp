@@ -197,7 +197,6 @@ void LevelSetFlow::reinitialise() {
     for (int v : touched_) distance_scratch_(v) = INFINITY;
     for (int v : band.vertices) active_[v] = 0;
     for (const auto& [v, value] : corner_values[p]) phi_scratch_(v) = 0;
-    band.phi_at_reinitialise = band.phi;
   }
   if (!rebuilt) {
     initialised_ = true;
@@ -521,15 +520,6 @@ void LevelSetFlow::step() {
   for (auto& band : bands_)
     if (band.updated_rows > 0) evolve(band);
   project();
-}
-
-double LevelSetFlow::motion_since_reinitialise() const {
-  double motion = 0;
-  for (const auto& band : bands_)
-    for (int i = 0; i < band.updated_rows; ++i)
-      if (std::min(std::abs(band.phi(i)), std::abs(band.phi_at_reinitialise(i))) < mean_edge_)
-        motion = std::max(motion, std::abs(band.phi(i) - band.phi_at_reinitialise(i)));
-  return motion;
 }
 
 double LevelSetFlow::bare_product_seconds(int repeats) const {

@@ -259,6 +259,8 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
   report.seconds_flow = seconds_since(flow_start) - bare_overhead;
   report.band_rebuilds = flow.band_rebuilds();
   report.mass_scaled_vertices = flow.mass_scaled_vertices();
+  report.solver_iterations = flow.solver_iterations();
+  report.solver_retries = flow.solver_retries();
   report.seconds_bare_product = report.steps > 0 ? bare_seconds / report.steps : flow.bare_product_seconds(1);
 
   // Output: curves, vertex and face labels in the caller's labels, topology events.

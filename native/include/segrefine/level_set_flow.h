@@ -96,8 +96,6 @@ class LevelSetFlow {
   // Semi-implicit steps that had to be split into substeps.
   int solver_retries() const { return solver_retries_; }
   double mean_edge_length() const { return mean_edge_; }
-  // Largest |phi now - phi at the last reinitialisation| near the zero sets.
-  double motion_since_reinitialise() const;
   // CPU seconds for one bare pass of the band operators (the flux then the divergence, one sparse product each per
   // phase, into the step's own buffers), the yardstick a step's cost is compared with; mean of `repeats` passes.
   double bare_product_seconds(int repeats) const;
@@ -121,7 +119,7 @@ class LevelSetFlow {
       KrylovWorkspace solver;
     };
     mutable Work work;
-    Vector phi, phi_at_reinitialise;
+    Vector phi;
   };
 
   void build_band(Band& band, const std::vector<int>& seeds);

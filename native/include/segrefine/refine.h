@@ -62,8 +62,10 @@ struct RefineReport {
   int band_size = 0;  // vertices in the bands at the end (largest over the run in max_band_size)
   int max_band_size = 0;
   int reinitialisations = 0;
-  int band_rebuilds = 0;
-  int mass_scaled_vertices = 0;  // vertices slowed for explicit stability (LevelSetFlow::mass_scaled_vertices)  // reinitialisations that also rebuilt the bands (the first build included)
+  int band_rebuilds = 0;         // phase bands built, the first builds included
+  int mass_scaled_vertices = 0;  // vertices slowed for explicit stability (LevelSetFlow::mass_scaled_vertices)
+  int solver_iterations = 0;     // semi-implicit: most iterations of any linear solve
+  int solver_retries = 0;        // semi-implicit: steps split into substeps after a stalled solve
   double time_step = 0, gamma = 0, mean_edge_length = 0;
   int curve_count = 0;
   double curve_length = 0;
