@@ -22,7 +22,7 @@ OPTION_SPECS = {
     "scheme": (str, "explicit", None, None),
     "band_rings": (int, 5, 1, 100),
     "reinit_interval": (int, 40, 1, 10000),
-    "max_steps": (int, 1000, 1, 1000000),
+    "max_steps": (int, 0, 0, 1000000),  # 0 = the core's automatic cap (550 explicit, 1000 semi-implicit)
     "gamma": (float, 0.0, 0.0, math.inf),
     "balloon": (float, 0.0, -math.inf, math.inf),
     "keep_segments": (bool, False, None, None),

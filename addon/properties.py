@@ -43,8 +43,10 @@ class SegrefineSettings(bpy.types.PropertyGroup):
     reinit_interval: IntProperty(name="Reinitialise Every",
                                  description="Steps between reinitialisations of the distance functions",
                                  default=_defaults["reinit_interval"], min=1, max=10000, soft_max=100)
-    max_steps: IntProperty(name="Max Steps", description="Hard cap on the number of flow steps",
-                           default=_defaults["max_steps"], min=1, max=1000000, soft_max=10000)
+    max_steps: IntProperty(name="Max Steps",
+                           description="Hard cap on the number of flow steps; 0 = automatic (550 explicit, 1000 "
+                                       "semi-implicit)",
+                           default=_defaults["max_steps"], min=0, max=1000000, soft_max=10000)
     gamma: FloatProperty(name="Gamma", description="Concavity sensitivity (Eq. 5); 0 = automatic, scale-free",
                          default=_defaults["gamma"], min=0.0, soft_max=100.0)
     balloon: FloatProperty(name="Balloon", description="Balloon force nu: positive grows the segments, negative "

@@ -16,6 +16,7 @@ Per-model results are cached in --cache; writes docs/evaluation_tables.md, docs/
 docs/img/psb_evaluation.png.
 """
 import argparse
+import ast
 import concurrent.futures
 import json
 import pathlib
@@ -110,7 +111,7 @@ def scores(native, V, F, labels, truths):
     return out
 
 
-def evaluate_model(native, psb, model, max_steps, scheme_model):
+def evaluate_model(native, psb, model, max_steps, scheme_model, engine_options):
     V, F = native.read_mesh(str(psb / "off" / f"{model}.off"))
     edges, pairs = edges_and_faces(F)
     h = float(np.linalg.norm(V[edges[:, 0]] - V[edges[:, 1]], axis=1).mean())
@@ -134,7 +135,7 @@ def evaluate_model(native, psb, model, max_steps, scheme_model):
             base[name] = (curve_measures(out0["curves"], trees, h),
                           scores(native, V, F, out0["face_labels"], truths)["CD"], len(np.unique(out0["face_labels"])))
         try:
-            out = native.refine(V, F, labels[name], max_steps=max_steps, **options)
+            out = native.refine(V, F, labels[name], max_steps=max_steps, **{**engine_options, **options})
         except RuntimeError as error:
             print(f"{model:4d} {name:18s} {run:26s} FAILED: {error}", flush=True)
             records.append({"model": model, "input": name, "run": run,
@@ -178,6 +179,8 @@ def main():
     parser.add_argument("--max-steps", type=int, default=1000)
     parser.add_argument("--jobs", type=int, default=2, help="models refined concurrently (the GIL is released)")
     parser.add_argument("--tables-only", action="store_true", help="only tabulate the cached results")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="an engine option for every run, e.g. --set explicit_stability=0.9 (a Python literal)")
     parser.add_argument("--rerun", action="store_true", help="refine again the models already in the cache")
     args = parser.parse_args()
     psb = pathlib.Path(args.psb)
@@ -186,6 +189,7 @@ def main():
     ids = [int(x) for x in (psb / "ids.txt").read_text().split()]
     if args.models:
         ids = ids[:args.models]
+    engine_options = {key: ast.literal_eval(value) for key, value in (item.split("=", 1) for item in args.set)}
     if not args.tables_only:
         import _segrefine as native
 
@@ -193,7 +197,7 @@ def main():
             i, model = i_model
             if (cache / f"{model}.json").exists() and not args.rerun:
                 return
-            records = evaluate_model(native, psb, model, args.max_steps, i % 4 == 0)
+            records = evaluate_model(native, psb, model, args.max_steps, i % 4 == 0, engine_options)
             (cache / f"{model}.json").write_text(json.dumps(records))
         start = time.perf_counter()
         with concurrent.futures.ThreadPoolExecutor(args.jobs) as pool:

@@ -78,6 +78,7 @@ py::dict report_to_dict(const RefineReport& r) {
   d["reinitialisations"] = r.reinitialisations;
   d["band_rebuilds"] = r.band_rebuilds;
   d["mass_scaled_vertices"] = r.mass_scaled_vertices;
+  d["max_steps"] = r.max_steps;
   d["solver_iterations"] = r.solver_iterations;
   d["solver_retries"] = r.solver_retries;
   d["time_step"] = r.time_step;
@@ -115,7 +116,8 @@ void bind_refine(py::module_& m) {
       "refine",
       [](const py::array& V, const py::array& F, const py::array& face_labels, const std::string& criterion,
          const std::string& scheme, const std::string& divergence, int band_rings, int reinit_interval, int max_steps, double gamma, double balloon,
-         double time_step, double convergence_tolerance, bool single_level_set, bool keep_segments,
+         double time_step, double explicit_stability, double convergence_tolerance, bool single_level_set,
+         bool keep_segments,
          const py::object& vertex_colours, const py::object& corner_colours, const std::string& colour_measure,
          const py::object& indicator, const py::object& progress) {
         const Vertices v = to_vertices(V);
@@ -169,6 +171,7 @@ void bind_refine(py::module_& m) {
         options.flow.max_steps = max_steps;
         options.flow.balloon = balloon;
         options.flow.time_step = time_step;
+        options.flow.explicit_stability = explicit_stability;
         options.flow.convergence_tolerance = convergence_tolerance;
         options.single_level_set = single_level_set;
         options.flow.keep_segments = keep_segments;
@@ -194,8 +197,8 @@ void bind_refine(py::module_& m) {
       },
       py::arg("V"), py::arg("F"), py::arg("face_labels"), py::kw_only(), py::arg("criterion") = "concavity",
       py::arg("scheme") = "explicit", py::arg("divergence") = "weak", py::arg("band_rings") = 5, py::arg("reinit_interval") = 40,
-      py::arg("max_steps") = 1000, py::arg("gamma") = 0.0, py::arg("balloon") = 0.0, py::arg("time_step") = 0.0,
-      py::arg("convergence_tolerance") = 0.02, py::arg("single_level_set") = false, py::arg("keep_segments") = false,
+      py::arg("max_steps") = -1, py::arg("gamma") = 0.0, py::arg("balloon") = 0.0, py::arg("time_step") = 0.0,
+      py::arg("explicit_stability") = FlowOptions().explicit_stability, py::arg("convergence_tolerance") = 0.02, py::arg("single_level_set") = false, py::arg("keep_segments") = false,
       py::arg("vertex_colours") = py::none(), py::arg("corner_colours") = py::none(), py::arg("colour_measure") = "hue",
       py::arg("indicator") = py::none(),
       py::arg("progress") = py::none(),
@@ -207,7 +210,9 @@ sRGB in [0, 1]; colour_measure 'hue' (the paper's) or 'lab'), 'constriction' (g 
 float (n,) in [0, 1]). keep_segments: no segment loses its last vertex (none vanishes).
 scheme: 'explicit' (default) or 'semi_implicit'. divergence: 'weak' (default, P1 weak form: stable on any mesh) or
 'paper' (Eq. 10's W_div of the quadratic-fit W_grad: unstable on irregular meshes, kept to compare). gamma: Eq. 5 scale, 0 = automatic. balloon: nu of Section 7.1,
-> 0 grows labelled segments. time_step: 0 = automatic. single_level_set: the paper's one-U mode (two-colourable
+> 0 grows labelled segments. max_steps: the step cap, -1 = automatic (550 explicit steps, 1000 semi-implicit),
+0 = no flow (the labels through level sets and back). time_step: 0 = automatic; explicit_stability: the automatic explicit step as a
+fraction of its stability bound, in (0, 1]. single_level_set: the paper's one-U mode (two-colourable
 segmentations only). progress(fraction, curves) is called every reinitialisation period; returning False cancels
 and raises Cancelled. The GIL is released while the flow runs.
 Returns a dict: face_labels (m,), vertex_labels (n,), curves (list of dicts: points (k,3), faces (k,),

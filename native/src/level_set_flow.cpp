@@ -35,6 +35,8 @@ LevelSetFlow::LevelSetFlow(const Vertices& V, const Faces& F, const Differential
   if (!(options.time_step >= 0) || !std::isfinite(options.time_step))
     throw std::invalid_argument("time_step must be finite and non-negative (0 = automatic)");
   if (!std::isfinite(options.balloon)) throw std::invalid_argument("balloon must be finite");
+  if (!(options.explicit_stability > 0 && options.explicit_stability <= 1))
+    throw std::invalid_argument("explicit_stability must lie in (0, 1]");
   if (!(options.epsilon > 0)) throw std::invalid_argument("epsilon must be positive");
   if (g.size() != n) throw std::invalid_argument("indicator g must have one value per vertex");
   if (balloon_phase_.empty()) balloon_phase_.assign(num_phases, 1);

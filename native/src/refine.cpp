@@ -152,7 +152,11 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
       build_operators(V, F, {}, OperatorOptions{paper || options.criterion == Criterion::Colour, paper});
   const MeshTopology& t = ops.topology;
   check_labels(face_labels, t.num_faces);
-  if (options.flow.max_steps < 0) throw std::invalid_argument("max_steps must be non-negative");
+  if (options.flow.max_steps < -1) throw std::invalid_argument("max_steps must be -1 (automatic) or non-negative");
+  const int max_steps = options.flow.max_steps >= 0 ? options.flow.max_steps
+                        : options.flow.scheme == Scheme::Explicit ? kAutomaticExplicitSteps
+                                                                  : kAutomaticSemiImplicitSteps;
+  report.max_steps = max_steps;
   result.indicator = indicator_for(V, F, ops, options, report.gamma);
   const Vector& g = result.indicator;
   report.fit_kind_counts.assign(4, 0);
@@ -206,13 +210,13 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
   double bare_seconds = 0, bare_overhead = 0;
   std::vector<int> vanished_at(num_phases, -1);  // step at which each phase was first seen empty
   report.reason = "step cap";
-  for (int step = 1; step <= options.flow.max_steps; ++step) {
+  for (int step = 1; step <= max_steps; ++step) {
     const auto step_start = thread_seconds();
     flow.step();
     report.seconds_steps += seconds_since(step_start);
     report.steps = step;
     ++period_steps;
-    if (period_steps < options.flow.reinit_interval && !flow.band_exhausted() && step < options.flow.max_steps)
+    if (period_steps < options.flow.reinit_interval && !flow.band_exhausted() && step < max_steps)
       continue;
     // End of a period: convergence test (DESIGN.md note 11), progress, then Step 1 again. The crossings' motion is
     // compared with the tolerance scaled by the period's duration, relative to reinit_interval steps of h^2, so
@@ -239,7 +243,7 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
     for (int p = 0; p < num_phases; ++p)
       if (flow.phase_size(p) == 0 && vanished_at[p] < 0) vanished_at[p] = step;
     if (options.progress &&
-        !options.progress(static_cast<double>(step) / std::max(1, options.flow.max_steps), current))
+        !options.progress(static_cast<double>(step) / std::max(1, max_steps), current))
       throw Cancelled();
     period_steps = 0;
     if (quiet_periods >= options.flow.convergence_periods) {
@@ -247,7 +251,7 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
       report.reason = "stationary";
       break;
     }
-    if (step < options.flow.max_steps) {
+    if (step < max_steps) {
       report.seconds_periods += seconds_since(period_start);
       const auto reinit_start = thread_seconds();
       flow.reinitialise();

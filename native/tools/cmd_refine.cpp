@@ -120,7 +120,7 @@ int run_refine(int argc, char** argv) {
       {"--balloon", "NU", 1, false, "balloon force nu (Section 7.1), > 0 grows segments, default 0"},
       {"--band", "K", 1, false, "narrow band in rings, default 5"},
       {"--reinit", "K", 1, false, "reinitialise every K steps, default 40"},
-      {"--max-steps", "N", 1, false, "step cap, default 1000"},
+      {"--max-steps", "N", 1, false, "step cap, default automatic (550 explicit, 1000 semi-implicit)"},
       {"--scheme", "S", 1, false, "explicit (default) | semi-implicit"},
       {"--time-step", "DT", 1, false, "time step, default automatic"},
       {"--single-level-set", "", 0, false, "the paper's single U (two-colourable segmentations only)"},
@@ -163,7 +163,7 @@ int run_refine(int argc, char** argv) {
   options.flow.balloon = parse_double("--balloon", args.value("--balloon", "0"));
   options.flow.band_rings = parse_int("--band", args.value("--band", "5"));
   options.flow.reinit_interval = parse_int("--reinit", args.value("--reinit", "40"));
-  options.flow.max_steps = parse_int("--max-steps", args.value("--max-steps", "1000"));
+  options.flow.max_steps = parse_int("--max-steps", args.value("--max-steps", "-1"));
   options.flow.time_step = parse_double("--time-step", args.value("--time-step", "0"));
   const std::string scheme = args.value("--scheme", "explicit");
   if (scheme != "semi-implicit" && scheme != "explicit")

@@ -28,12 +28,17 @@ enum class Scheme {
   Explicit,      // U^{n+1} = U^n + dt A(U^n) U^n, the paper's scheme
 };
 
+constexpr int kAutomaticExplicitSteps = 550;
+constexpr int kAutomaticSemiImplicitSteps = 1000;
+
 struct FlowOptions {
   Scheme scheme = Scheme::Explicit;
   Divergence divergence = Divergence::Weak;
   int band_rings = 5;        // Omega = the k-ring of the curves (Step 2); the paper uses 7 (docs/design.md)
   int reinit_interval = 40;  // reinitialise to signed distances every k steps (the paper: 20-40)
-  int max_steps = 1000;      // hard cap (DESIGN.md note 11)
+  // Hard cap (DESIGN.md note 11); -1 = automatic: kAutomaticExplicitSteps explicit steps (at the default
+  // explicit_stability they cover the flow time of 1000 steps at half the stability bound), 1000 semi-implicit.
+  int max_steps = -1;
   // Time step; 0 = automatic, from dt_stable = 2 / lambda, lambda the 95th percentile over vertices of Gershgorin
   // bounds on the P1 Laplacian's eigenvalues. Explicit: the paper's rule (1/100 of the squared total curve length)
   // clamped to explicit_stability * dt_stable; the stiffer vertices (slivers) get their lumped mass scaled so that
@@ -42,7 +47,7 @@ struct FlowOptions {
   // dt_stable (stable at any step, but the linearised scheme moves strongly curved fronts too slowly and merges
   // fronts two edges apart at long steps).
   double time_step = 0;
-  double explicit_stability = 0.5;
+  double explicit_stability = 0.9;
   double semi_implicit_scale = 10.0;
   // Balloon force nu of Section 7.1, weighted by g: nu > 0 grows every balloon phase (shrinks it for nu < 0).
   double balloon = 0;

@@ -51,6 +51,7 @@ struct TopologyEvent {
 
 struct RefineReport {
   int steps = 0;
+  int max_steps = 0;  // the step cap used (FlowOptions::max_steps resolved)
   bool converged = false;
   std::string reason;  // "stationary" (zero set stopped moving) or "step cap"
   // CPU seconds of the calling thread (cpu_clock.h): wall time on an idle machine, not inflated by other jobs.
