@@ -1,6 +1,6 @@
 """Refinement quality on the Princeton Segmentation Benchmark subset in ../shared/data/psb.
 
-    PYTHONPATH=build nice /usr/bin/python3 bench/psb_evaluate.py [--models N] [--max-steps 1000] [--jobs 2]
+    PYTHONPATH=build nice /usr/bin/python3 bench/psb_evaluate.py [--models N] [--max-steps -1] [--jobs 2]
     PYTHONPATH=build /usr/bin/python3 bench/psb_evaluate.py --tables-only      # re-tabulate the cached runs
 
 For every model: refine each automatic segmentation (CGAL SDF k5 l0.26, l0.08, VSA) and human segmentation 0
@@ -176,7 +176,7 @@ def main():
     parser.add_argument("--out", default=str(ROOT / "docs"))
     parser.add_argument("--cache", default="/tmp/psb_evaluate")
     parser.add_argument("--models", type=int, default=0, help="only the first N models (0 = all)")
-    parser.add_argument("--max-steps", type=int, default=1000)
+    parser.add_argument("--max-steps", type=int, default=-1, help="-1 = the engine's automatic cap")
     parser.add_argument("--jobs", type=int, default=2, help="models refined concurrently (the GIL is released)")
     parser.add_argument("--tables-only", action="store_true", help="only tabulate the cached results")
     parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",

@@ -69,7 +69,7 @@ def peak_bytes():
 def summary(report, wall=None):
     s = report["seconds"]
     periods = max(1, report["reinitialisations"] + 1)  # the last period ends without a reinitialisation
-    out = dict(steps=report["steps"], converged=report["converged"], reason=report["reason"],
+    out = dict(steps=report["steps"], max_steps=report["max_steps"], converged=report["converged"], reason=report["reason"],
                band=report["band_size"], max_band=report["max_band_size"],
                step=s["steps"] / max(1, report["steps"]), bare=s["bare_product"],
                reinit=s["reinitialise"] / max(1, report["reinitialisations"]), period=s["periods"] / periods,
@@ -149,12 +149,12 @@ def part_sizes(args):
     rows = []
     for nv in args.sizes_nv:
         for scheme in ("explicit", "semi_implicit"):
-            cap = args.cap_1m if nv >= 400 else 1000
+            cap = args.cap_1m if nv >= 400 else -1
             r = in_child(args, nv=nv, scheme=scheme, max_steps=cap)
             r.update(nv=nv, scheme=scheme, cap=cap)
             rows.append(r)
             s = r["seconds"]
-            end = r["reason"] if r["converged"] else f"cap {cap}"
+            end = r["reason"] if r["converged"] else f"cap {r['max_steps']}"
             print(f"{r['vertices']:>9} {scheme:>13} {r['steps']:>5} {end:>10} {r['max_band']:>6} | {s['total']:>7.2f} "
                   f"{s['precompute']:>7.2f} {s['steps']:>7.2f} {s['reinitialise']:>8.2f} {s['periods']:>8.2f} "
                   f"{s['output']:>6.2f} {r['cpu']:>6.2f} {r['busy']:>4.2f} | {ms(r['step']):>7} {r['ratio']:>6.1f} | {r['peak'] / r['vertices']:>8.0f} "
@@ -268,7 +268,7 @@ def main():
     parser.add_argument("--mesh-nv", type=int, default=72)
     parser.add_argument("--mesh-nu", type=int, nargs="+", default=[288, 1152, 4608, 13888])
     parser.add_argument("--psb", nargs="+", default=["102", "282"], help="PSB ids (about 16K and 24K vertices)")
-    parser.add_argument("--psb-cap", type=int, default=1000, help="max_steps for the PSB meshes")
+    parser.add_argument("--psb-cap", type=int, default=-1, help="max_steps for the PSB meshes (-1 = automatic)")
     parser.add_argument("--json", help="also write the results here")
     parser.add_argument("--one", help=argparse.SUPPRESS)  # internal: one size in this process
     args = parser.parse_args()
