@@ -316,3 +316,44 @@ TEST(Refine, RejectsBadLabelsAndOptions) {
   options.indicator = Vector::Constant(m.V.rows(), 2.0);
   EXPECT_THROW(refine(m.V, m.F, labels, options), std::invalid_argument);
 }
+
+TEST(Refine, AutomaticStepCapDependsOnTheScheme) {
+  const auto m = square_grid(12, 1.0);
+  const IntVector labels = label_faces(m, [](const Vec3& c) { return c.norm() < 0.5 ? 1 : 0; });
+  RefineOptions options;
+  options.criterion = Criterion::Constriction;
+  options.flow.convergence_tolerance = 0;  // run to the cap
+  EXPECT_EQ(options.flow.max_steps, -1);
+  const RefineResult e = refine(m.V, m.F, labels, options);
+  EXPECT_EQ(e.report.max_steps, kAutomaticExplicitSteps);
+  EXPECT_LE(e.report.steps, kAutomaticExplicitSteps);
+  options.flow.scheme = Scheme::SemiImplicit;
+  options.flow.max_steps = -1;
+  options.flow.keep_segments = true;  // the disc shrinks to a vertex and stays: the run reaches the cap
+  const RefineResult s = refine(m.V, m.F, labels, options);
+  EXPECT_EQ(s.report.max_steps, kAutomaticSemiImplicitSteps);
+  options.flow.max_steps = -2;
+  EXPECT_THROW(refine(m.V, m.F, labels, options), std::invalid_argument);
+  options.flow.max_steps = 10;
+  options.flow.explicit_stability = 1.5;
+  EXPECT_THROW(refine(m.V, m.F, labels, options), std::invalid_argument);
+}
+
+TEST(Refine, SmallBandOnALargeMeshGivesTheCurve) {
+  // A long tube (19 200 vertices) cut once: the bands cover about 3% of the mesh, so the curves are extracted from
+  // the bands alone. The loop around a cylinder is a geodesic: it stays where it starts, one closed curve.
+  const auto m = flow_meshes::revolution(48, 400, [](double s) { return Eigen::Vector2d(1.0, 20 * s - 10); });
+  const double h = 2 * M_PI / 48;
+  const IntVector labels = label_faces(m, [](const Vec3& c) { return c.z() < 0.01 ? 0 : 1; });
+  RefineOptions options;
+  options.criterion = Criterion::Constriction;
+  options.flow.max_steps = 200;
+  const RefineResult r = refine(m.V, m.F, labels, options);
+  EXPECT_LT(4 * r.report.max_band_size, m.V.rows());
+  ASSERT_EQ(r.curves.curves.size(), 1u);
+  EXPECT_TRUE(r.curves.curves[0].closed);
+  const Stats s = distances(r.curves, [](const Vec3& p) { return p.z(); });
+  EXPECT_LT(s.max, h) << "within an edge of z = 0";
+  EXPECT_NEAR(total_length(r.curves), 2 * M_PI, 0.02 * 2 * M_PI) << "the circle, to 2% (a 48-gon's chords)";
+  expect_points_on_faces(m.V, m.F, r.curves);
+}

@@ -19,6 +19,7 @@ def disc_problem(n=30, radius=0.3):
 def test_outputs_have_documented_shapes_and_lie_on_faces():
     V, F, labels = disc_problem()
     out = _segrefine.refine(V, F, labels, criterion="constriction", max_steps=40)
+    assert out["report"]["max_steps"] == 40
     assert out["face_labels"].shape == (len(F),) and out["face_labels"].dtype == np.int32
     assert out["vertex_labels"].shape == (len(V),)
     assert set(np.unique(out["face_labels"])) <= {0, 1}
@@ -90,6 +91,8 @@ def test_gil_is_released_while_refining():
     (dict(criterion="custom"), "needs indicator"),
     (dict(band_rings=2), "band_rings must be at least 3"),
     (dict(time_step=float("nan")), "time_step must be finite"),
+    (dict(explicit_stability=0.0), r"explicit_stability must lie in \(0, 1\]"),
+    (dict(max_steps=-2), r"max_steps must be -1 \(automatic\) or non-negative"),
 ])
 def test_bad_options_raise_value_error(kwargs, message):
     V, F, labels = disc_problem(n=8)
