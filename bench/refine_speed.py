@@ -263,7 +263,7 @@ def main():
     parser.add_argument("--rings", type=int, nargs="+", default=[4, 7, 10])
     parser.add_argument("--sizes-nv", type=int, nargs="+", default=[36, 72, 160, 500],
                         help="tube resolutions: 5K, 21K, 102K, 1M vertices")
-    parser.add_argument("--cap-1m", type=int, default=400, help="step cap at 1M vertices")
+    parser.add_argument("--cap-1m", type=int, default=-1, help="step cap at 1M vertices (-1 = automatic)")
     parser.add_argument("--skip-1m", action="store_true")
     parser.add_argument("--mesh-nv", type=int, default=72)
     parser.add_argument("--mesh-nu", type=int, nargs="+", default=[288, 1152, 4608, 13888])
