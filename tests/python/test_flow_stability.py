@@ -50,3 +50,24 @@ def test_paper_divergence_fragments_the_same_circle():
     out = _segrefine.refine(V, F, labels, criterion="constriction", divergence="paper", time_step=dt, max_steps=40,
                             convergence_tolerance=0)
     assert len(out["curves"]) > 1
+
+
+def test_automatic_steps_are_stable_on_distorted_meshes():
+    # The automatic explicit step runs at 0.9 of its stability bound (with mass scaling for the stiffest 5% of
+    # vertices): on strongly jittered and warped grids with a bumpy height and 3-6 Voronoi segments, both schemes
+    # keep every curve point finite, J never rises over a period by more than reinitialisation noise (1%), and J
+    # falls over the run.
+    for seed in range(4):
+        rng = np.random.default_rng(seed)
+        V, F = irregular_grid(40, rng, jitter=0.45, warp=2.0)
+        V[:, 2] = 0.1 * np.sin(6 * V[:, 0]) * np.cos(5 * V[:, 1])
+        centres = rng.random((rng.integers(3, 7), 2))
+        centroids = V[F].mean(axis=1)[:, :2]
+        labels = np.argmin(((centroids[:, None] - centres[None]) ** 2).sum(-1), axis=1).astype(np.int32)
+        for scheme in ("explicit", "semi_implicit"):
+            out = _segrefine.refine(V, F, labels, scheme=scheme)
+            report = out["report"]
+            assert all(np.isfinite(c["points"]).all() for c in out["curves"])
+            energy = np.array([report["energy_before"]] + report["energy_history"])
+            assert np.max(np.diff(energy) / energy[:-1]) < 0.01, (seed, scheme)
+            assert report["energy_after"] < 0.9 * report["energy_before"], (seed, scheme)
