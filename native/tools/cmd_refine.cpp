@@ -79,11 +79,18 @@ void write_report(const std::string& path, const RefineResult& result) {
   const RefineReport& r = result.report;
   JsonWriter json(out);
   json.begin_object();
-  json.key("steps").value(r.steps).key("converged").value(r.converged).key("reason").value(r.reason);
+  json.key("steps").value(r.steps).key("max_steps").value(r.max_steps).key("converged").value(r.converged);
+  json.key("reason").value(r.reason);
+  // CPU seconds of the engine's thread; steps, reinitialise and periods are the parts of flow.
   json.key("seconds").begin_object().key("precompute").value(r.seconds_precompute).key("flow").value(r.seconds_flow);
+  json.key("steps").value(r.seconds_steps).key("reinitialise").value(r.seconds_reinitialise);
+  json.key("periods").value(r.seconds_periods).key("bare_product").value(r.seconds_bare_product);
   json.key("output").value(r.seconds_output).end_object();
   json.key("band_size").value(r.band_size).key("max_band_size").value(r.max_band_size);
-  json.key("reinitialisations").value(r.reinitialisations).key("time_step").value(r.time_step);
+  json.key("reinitialisations").value(r.reinitialisations).key("band_rebuilds").value(r.band_rebuilds);
+  json.key("mass_scaled_vertices").value(r.mass_scaled_vertices);
+  json.key("solver_iterations").value(r.solver_iterations).key("solver_retries").value(r.solver_retries);
+  json.key("time_step").value(r.time_step);
   json.key("gamma").value(r.gamma).key("mean_edge_length").value(r.mean_edge_length);
   json.key("curve_count").value(r.curve_count).key("curve_length").value(r.curve_length);
   json.key("junctions").value(static_cast<int>(result.curves.junctions.size()));

@@ -27,6 +27,9 @@ def test_refine_writes_labels_curves_and_report(problem):
     for key in ("steps", "converged", "reason", "seconds", "band_size", "curve_count", "curve_length",
                 "energy_before", "energy_after", "events"):
         assert key in report
+    assert report["max_steps"] == 3000 and report["steps"] <= 3000
+    seconds = report["seconds"]
+    assert seconds["steps"] + seconds["reinitialise"] + seconds["periods"] <= seconds["flow"] * 1.01 + 1e-3
     assert report["curve_count"] == 1 and report["energy_after"] < report["energy_before"]
     lines = (d / "out.obj").read_text().splitlines()
     points = np.array([[float(x) for x in line.split()[1:]] for line in lines if line.startswith("v ")])
