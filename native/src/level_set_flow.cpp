@@ -237,9 +237,9 @@ void LevelSetFlow::build_band(Band& band, const std::vector<int>& seeds) {
   band.updated_rows = static_cast<int>(std::upper_bound(band.depth.begin(), band.depth.end(), rings - 2) -
                                        band.depth.begin());
 
-  std::vector<Eigen::Triplet<double>> triplets;
   if (paper) {
     // The paper's W_grad rows give |grad phi| at the updated vertices and the gradient at the flux points.
+    std::vector<Eigen::Triplet<double>> triplets;
     for (int i = 0; i < band.gradient_rows; ++i)
       for (int c = 0; c < 3; ++c)
         for (SparseMatrix::InnerIterator it(ops_.gradient, 3 * band.vertices[i] + c); it; ++it) {
@@ -272,47 +272,80 @@ void LevelSetFlow::build_band(Band& band, const std::vector<int>& seeds) {
           face_index_[f] = static_cast<int>(faces.size());
           faces.push_back(f);
         }
-    std::vector<Eigen::Triplet<double>> flux;
-    band.flux_g.resize(static_cast<Eigen::Index>(faces.size()));
+    // The operators are written straight into compressed rows (rows in order, columns sorted): building them
+    // through setFromTriplets (a sort and three copies) was a tenth of a multi-phase run.
+    const auto points = static_cast<Eigen::Index>(faces.size());
+    band.flux_g.resize(points);
     std::vector<std::array<Vec3, 3>> basis(faces.size());
     std::vector<double> area(faces.size());
-    for (size_t k = 0; k < faces.size(); ++k) {
+    band.flux.resize(3 * points, static_cast<Eigen::Index>(band.vertices.size()));
+    band.flux.resizeNonZeros(9 * points);
+    int* flux_outer = band.flux.outerIndexPtr();
+    int* flux_inner = band.flux.innerIndexPtr();
+    double* flux_value = band.flux.valuePtr();
+    for (Eigen::Index k = 0; k < points; ++k) {
       const int f = faces[k];
       const Vec3 p[3] = {V_.row(F_(f, 0)), V_.row(F_(f, 1)), V_.row(F_(f, 2))};
       const Vec3 normal = (p[1] - p[0]).cross(p[2] - p[0]);
       area[k] = 0.5 * normal.norm();
       const Vec3 unit = normal / (2 * area[k]);
       band.flux_g(k) = 0;
+      std::array<std::pair<int, int>, 3> corners;  // (local vertex index, corner), by index
       for (int c = 0; c < 3; ++c) {
         basis[k][c] = unit.cross(p[(c + 2) % 3] - p[(c + 1) % 3]) / (2 * area[k]);  // grad of the hat function
         band.flux_g(k) += g_(F_(f, c)) / 3;
-        const int j = local_index_[F_(f, c)];
-        if (j < 0) throw std::logic_error("a face of the narrow band reaches outside it");
-        for (int x = 0; x < 3; ++x) flux.emplace_back(3 * static_cast<int>(k) + x, j, basis[k][c](x));
+        corners[c] = {local_index_[F_(f, c)], c};
+        if (corners[c].first < 0) throw std::logic_error("a face of the narrow band reaches outside it");
+      }
+      std::sort(corners.begin(), corners.end());
+      for (int x = 0; x < 3; ++x) {
+        const Eigen::Index row = 3 * k + x;
+        flux_outer[row] = static_cast<int>(3 * row);
+        for (int m = 0; m < 3; ++m) {
+          flux_inner[3 * row + m] = corners[m].first;
+          flux_value[3 * row + m] = basis[k][corners[m].second](x);
+        }
       }
     }
-    band.flux.resize(3 * static_cast<Eigen::Index>(faces.size()), static_cast<Eigen::Index>(band.vertices.size()));
-    band.flux.setFromTriplets(flux.begin(), flux.end());
-    std::vector<Eigen::Triplet<double>> mass;
+    flux_outer[3 * points] = static_cast<int>(9 * points);
+
+    Eigen::Index incidences = 0;
+    for (int i = 0; i < band.updated_rows; ++i) incidences += t.vertex_faces[band.vertices[i]].size();
+    band.divergence.resize(band.updated_rows, 3 * points);
+    band.divergence.resizeNonZeros(3 * incidences);
+    band.face_mass.resize(band.updated_rows, points);
+    band.face_mass.resizeNonZeros(incidences);
     band.lumped.resize(band.updated_rows);
+    int *div_outer = band.divergence.outerIndexPtr(), *div_inner = band.divergence.innerIndexPtr();
+    int *mass_outer = band.face_mass.outerIndexPtr(), *mass_inner = band.face_mass.innerIndexPtr();
+    double *div_value = band.divergence.valuePtr(), *mass_value = band.face_mass.valuePtr();
+    int div_entries = 0, mass_entries = 0;
+    std::vector<std::pair<int, int>> around;  // (local face, corner of the vertex in it), by face
     for (int i = 0; i < band.updated_rows; ++i) {
       const int v = band.vertices[i];
+      around.clear();
       double lumped = 0;
-      for (int f : t.vertex_faces[v]) lumped += area[face_index_[f]] / 3;
-      band.lumped(i) = lumped;
-      for (int f : t.vertex_faces[v]) mass.emplace_back(i, face_index_[f], area[face_index_[f]] / 3 / lumped);
-      // Selective mass scaling: a vertex too stiff for the explicit step gets a larger lumped mass.
-      if (mass_scaling_) lumped *= std::max(1.0, dt_ * row_bound_(v) / kMassScaling);
       for (int f : t.vertex_faces[v]) {
-        const int k = face_index_[f];
-        const int c = F_(f, 0) == v ? 0 : (F_(f, 1) == v ? 1 : 2);
-        for (int x = 0; x < 3; ++x) triplets.emplace_back(i, 3 * k + x, -area[k] * basis[k][c](x) / lumped);
+        around.emplace_back(face_index_[f], F_(f, 0) == v ? 0 : (F_(f, 1) == v ? 1 : 2));
+        lumped += area[face_index_[f]] / 3;
+      }
+      std::sort(around.begin(), around.end());
+      band.lumped(i) = lumped;
+      // Selective mass scaling: a vertex too stiff for the explicit step gets a larger lumped mass.
+      const double scaled = mass_scaling_ ? lumped * std::max(1.0, dt_ * row_bound_(v) / kMassScaling) : lumped;
+      div_outer[i] = div_entries;
+      mass_outer[i] = mass_entries;
+      for (const auto& [k, c] : around) {
+        mass_inner[mass_entries] = k;
+        mass_value[mass_entries++] = area[k] / 3 / lumped;
+        for (int x = 0; x < 3; ++x) {
+          div_inner[div_entries] = 3 * k + x;
+          div_value[div_entries++] = -area[k] * basis[k][c](x) / scaled;
+        }
       }
     }
-    band.divergence.resize(band.updated_rows, 3 * static_cast<Eigen::Index>(faces.size()));
-    band.divergence.setFromTriplets(triplets.begin(), triplets.end());
-    band.face_mass.resize(band.updated_rows, static_cast<Eigen::Index>(faces.size()));
-    band.face_mass.setFromTriplets(mass.begin(), mass.end());
+    div_outer[band.updated_rows] = div_entries;
+    mass_outer[band.updated_rows] = mass_entries;
     for (int f : faces) face_index_[f] = -1;
   }
   for (int v : band.vertices) local_index_[v] = -1;
