@@ -195,7 +195,8 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
     return extract_zero_level_set(V, F, t, flow.vertex_phases(), [&](int v, int phase) { return flow.phi(v, phase); },
                                   small_band ? &flow.band_vertices() : nullptr);
   };
-  report.energy_before = curve_energy(extract(), F, g);
+  const ZeroLevelSet initial_curves = extract();
+  report.energy_before = curve_energy(initial_curves, F, g);
   report.time_step = flow.time_step();
   report.mean_edge_length = flow.mean_edge_length();
   report.max_band_size = flow.band_size();
@@ -205,7 +206,7 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
   const auto flow_start = thread_seconds();
   std::vector<int> components_before;
   label_components(t, initial_phases, components_before);
-  std::vector<std::pair<int, double>> previous_crossings = crossings(extract());
+  std::vector<std::pair<int, double>> previous_crossings = crossings(initial_curves);
   int quiet_periods = 0, period_steps = 0;
   double bare_seconds = 0, bare_overhead = 0;
   std::vector<int> vanished_at(num_phases, -1);  // step at which each phase was first seen empty
