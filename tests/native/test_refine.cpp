@@ -58,6 +58,17 @@ test_meshes::Mesh neck_tube() {
   });
 }
 
+// A loop around the tube at height z (label 0 below), and the options that carry it to the neck (g = 1).
+IntVector neck_cut(const test_meshes::Mesh& m, double z) {
+  return label_faces(m, [z](const Vec3& c) { return c.z() < z ? 0 : 1; });
+}
+RefineOptions neck_options() {
+  RefineOptions options;
+  options.criterion = Criterion::Constriction;
+  options.flow.max_steps = 20000;
+  return options;
+}
+
 test_meshes::Mesh square_grid(int n, double half) {
   auto m = test_meshes::grid(n, n);
   m.V.leftCols(2) = (m.V.leftCols(2).array() * 2 * half - half).matrix();
@@ -100,11 +111,8 @@ TEST(Refine, CircleShrinksAsCurveShorteningPredicts) {
 TEST(Refine, LoopSettlesAtTheNeck) {
   const auto m = neck_tube();
   const double h = kNeckRingSpacing;
-  const IntVector labels = label_faces(m, [](const Vec3& c) { return c.z() < 0.45 ? 0 : 1; });
-  RefineOptions options;
-  options.criterion = Criterion::Constriction;
-  options.flow.max_steps = 20000;
-  const RefineResult r = refine(m.V, m.F, labels, options);
+  const IntVector labels = neck_cut(m, 0.45);
+  const RefineResult r = refine(m.V, m.F, labels, neck_options());
   EXPECT_TRUE(r.report.converged) << r.report.reason;
   const Stats s = distances(r.curves, [](const Vec3& p) { return p.z(); });
   EXPECT_LT(s.max, h) << "within one edge length of the neck";
@@ -279,10 +287,8 @@ TEST(Refine, SplitAndMerge) {
 TEST(Refine, DeterministicAndSchemesAgree) {
   const auto m = neck_tube();
   const double h = kNeckRingSpacing;
-  const IntVector labels = label_faces(m, [](const Vec3& c) { return c.z() < 0.3 ? 0 : 1; });
-  RefineOptions options;
-  options.criterion = Criterion::Constriction;
-  options.flow.max_steps = 20000;
+  const IntVector labels = neck_cut(m, 0.3);
+  const RefineOptions options = neck_options();
   const RefineResult a = refine(m.V, m.F, labels, options);
   const RefineResult b = refine(m.V, m.F, labels, options);
   ASSERT_EQ(a.curves.curves.size(), b.curves.curves.size());
