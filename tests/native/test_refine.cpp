@@ -288,7 +288,8 @@ TEST(Refine, DeterministicAndSchemesAgree) {
   const auto m = neck_tube();
   const double h = kNeckRingSpacing;
   const IntVector labels = neck_cut(m, 0.3);
-  const RefineOptions options = neck_options();
+  RefineOptions options = neck_options();
+  options.flow.scheme = Scheme::SemiImplicit;  // the explicit default is the run compared with below
   const RefineResult a = refine(m.V, m.F, labels, options);
   const RefineResult b = refine(m.V, m.F, labels, options);
   ASSERT_EQ(a.curves.curves.size(), b.curves.curves.size());
