@@ -17,7 +17,10 @@ import _segrefine
 REPO = Path(__file__).resolve().parents[2]
 SHARED = Path(os.environ.get("SEGREFINE_SHARED", REPO.parent / "shared"))
 PSB = SHARED / "data" / "psb"
-pytestmark = pytest.mark.skipif(not (PSB / "reference").is_dir(), reason=f"no PSB data under {SHARED}")
+pytestmark = pytest.mark.skipif(
+    not (PSB / "reference").is_dir(),
+    reason=f"the Princeton benchmark's reference values are not shipped with the repository (none under {PSB}); "
+           "set SEGREFINE_SHARED to a copy of the shared data to check the metrics against them")
 
 METRICS = ["CD", "GCEf", "LCEf", "GCEa", "LCEa", "HD", "Rm", "Rf", "RI"]
 # Every HUMAN_STRIDE-th row of the 2567 human pairs keeps the run short; the CGAL files are checked in full.
