@@ -32,4 +32,6 @@ for m in [102, 282]:
     print(m, len(V), "vertices: cpu", round(time.process_time() - c0, 2), "s, wall", round(time.time() - w0, 2),
           "s, steps", r["steps"], "converged", r["converged"], {k: float(f"{v:.3g}") for k, v in r["seconds"].items()},
           "reinitialisations", r["reinitialisations"], "band builds", r["band_rebuilds"], "mass-scaled vertices",
-          r["mass_scaled_vertices"], "step/bare", round(r["seconds"]["steps"] / r["steps"] / r["seconds"]["bare_product"], 1))
+          r["mass_scaled_vertices"], "step/bare",
+          round(r["seconds"]["steps"] / r["steps"] / r["seconds"]["bare_product"], 1) if r["seconds"]["bare_product"] else
+          "(--set measure_bare_product=True)")

@@ -117,7 +117,7 @@ void bind_refine(py::module_& m) {
       [](const py::array& V, const py::array& F, const py::array& face_labels, const std::string& criterion,
          const std::string& scheme, const std::string& divergence, int band_rings, int reinit_interval, int max_steps, double gamma, double balloon,
          double time_step, double explicit_stability, double convergence_tolerance, bool single_level_set,
-         bool keep_segments,
+         bool keep_segments, bool evolve_interfaces_once, bool measure_bare_product,
          const py::object& vertex_colours, const py::object& corner_colours, const std::string& colour_measure,
          const py::object& indicator, const py::object& progress) {
         const Vertices v = to_vertices(V);
@@ -175,6 +175,8 @@ void bind_refine(py::module_& m) {
         options.flow.convergence_tolerance = convergence_tolerance;
         options.single_level_set = single_level_set;
         options.flow.keep_segments = keep_segments;
+        options.flow.evolve_interfaces_once = evolve_interfaces_once;
+        options.measure_bare_product = measure_bare_product;
         if (!progress.is_none()) {
           options.progress = [progress](double fraction, const ZeroLevelSet& curves) {
             py::gil_scoped_acquire acquire;
@@ -199,6 +201,7 @@ void bind_refine(py::module_& m) {
       py::arg("scheme") = "explicit", py::arg("divergence") = "weak", py::arg("band_rings") = 5, py::arg("reinit_interval") = 40,
       py::arg("max_steps") = -1, py::arg("gamma") = 0.0, py::arg("balloon") = 0.0, py::arg("time_step") = 0.0,
       py::arg("explicit_stability") = FlowOptions().explicit_stability, py::arg("convergence_tolerance") = 0.02, py::arg("single_level_set") = false, py::arg("keep_segments") = false,
+      py::arg("evolve_interfaces_once") = true, py::arg("measure_bare_product") = false,
       py::arg("vertex_colours") = py::none(), py::arg("corner_colours") = py::none(), py::arg("colour_measure") = "hue",
       py::arg("indicator") = py::none(),
       py::arg("progress") = py::none(),
@@ -213,7 +216,9 @@ scheme: 'explicit' (default) or 'semi_implicit'. divergence: 'weak' (default, P1
 > 0 grows labelled segments. max_steps: the step cap, -1 = automatic (550 explicit steps, 1000 semi-implicit),
 0 = no flow (the labels through level sets and back). time_step: 0 = automatic; explicit_stability: the automatic explicit step as a
 fraction of its stability bound, in (0, 1]. single_level_set: the paper's one-U mode (two-colourable
-segmentations only). progress(fraction, curves) is called every reinitialisation period; returning False cancels
+segmentations only). evolve_interfaces_once: the explicit weak scheme steps a two-phase interface once, not once
+per side (same result, False to compare). measure_bare_product: fill report['seconds']['bare_product'] with the
+bare-product yardstick (costs time; for benchmarks). progress(fraction, curves) is called every reinitialisation period; returning False cancels
 and raises Cancelled. The GIL is released while the flow runs.
 Returns a dict: face_labels (m,), vertex_labels (n,), curves (list of dicts: points (k,3), faces (k,),
 barycentric (k,3), edges (k,) (-1 inside a face: a junction), edge_t (k,), closed, segments (a, b), length,

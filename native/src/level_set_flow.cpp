@@ -110,6 +110,19 @@ Vector LevelSetFlow::p1_row_bounds() const {
   return row_sum.cwiseQuotient(lumped);
 }
 
+int LevelSetFlow::evolved_rows() const {
+  int rows = 0;
+  for (const auto& band : bands_)
+    rows += options_.divergence == Divergence::Weak ? static_cast<int>(band.evolved.size()) : band.updated_rows;
+  return rows;
+}
+
+int LevelSetFlow::mirrored_rows() const {
+  int rows = 0;
+  for (const auto& band : bands_) rows += static_cast<int>(band.mirrored.size());
+  return rows;
+}
+
 double LevelSetFlow::phi(int v, int phase) const {
   const int slot = band_slot_[v];
   if (slot >= 0) {
@@ -200,11 +213,8 @@ void LevelSetFlow::reinitialise() {
     for (int v : band.vertices) active_[v] = 0;
     for (const auto& [v, value] : corner_values[p]) phi_scratch_(v) = 0;
   }
-  if (!rebuilt) {
-    initialised_ = true;
-    return;
-  }
-  index_bands();
+  if (rebuilt) index_bands();
+  antisymmetrise();
   initialised_ = true;
 }
 
@@ -272,83 +282,65 @@ void LevelSetFlow::build_band(Band& band, const std::vector<int>& seeds) {
           face_index_[f] = static_cast<int>(faces.size());
           faces.push_back(f);
         }
-    // The operators are written straight into compressed rows (rows in order, columns sorted): building them
-    // through setFromTriplets (a sort and three copies) was a tenth of a multi-phase run.
     const auto points = static_cast<Eigen::Index>(faces.size());
+    band.face_corners.resize(faces.size());
+    band.face_basis.resize(9 * faces.size());
+    band.face_area.resize(points);
     band.flux_g.resize(points);
-    std::vector<std::array<Vec3, 3>> basis(faces.size());
-    std::vector<double> area(faces.size());
-    band.flux.resize(3 * points, static_cast<Eigen::Index>(band.vertices.size()));
-    band.flux.resizeNonZeros(9 * points);
-    int* flux_outer = band.flux.outerIndexPtr();
-    int* flux_inner = band.flux.innerIndexPtr();
-    double* flux_value = band.flux.valuePtr();
     for (Eigen::Index k = 0; k < points; ++k) {
       const int f = faces[k];
       const Vec3 p[3] = {V_.row(F_(f, 0)), V_.row(F_(f, 1)), V_.row(F_(f, 2))};
       const Vec3 normal = (p[1] - p[0]).cross(p[2] - p[0]);
-      area[k] = 0.5 * normal.norm();
-      const Vec3 unit = normal / (2 * area[k]);
+      const double area = 0.5 * normal.norm();
+      const Vec3 unit = normal / (2 * area);
+      band.face_area(k) = area;
       band.flux_g(k) = 0;
-      std::array<std::pair<int, int>, 3> corners;  // (local vertex index, corner), by index
       for (int c = 0; c < 3; ++c) {
-        basis[k][c] = unit.cross(p[(c + 2) % 3] - p[(c + 1) % 3]) / (2 * area[k]);  // grad of the hat function
+        const Vec3 basis = unit.cross(p[(c + 2) % 3] - p[(c + 1) % 3]) / (2 * area);  // grad of the hat function
+        for (int x = 0; x < 3; ++x) band.face_basis[9 * k + 3 * c + x] = basis(x);
         band.flux_g(k) += g_(F_(f, c)) / 3;
-        corners[c] = {local_index_[F_(f, c)], c};
-        if (corners[c].first < 0) throw std::logic_error("a face of the narrow band reaches outside it");
-      }
-      std::sort(corners.begin(), corners.end());
-      for (int x = 0; x < 3; ++x) {
-        const Eigen::Index row = 3 * k + x;
-        flux_outer[row] = static_cast<int>(3 * row);
-        for (int m = 0; m < 3; ++m) {
-          flux_inner[3 * row + m] = corners[m].first;
-          flux_value[3 * row + m] = basis[k][corners[m].second](x);
-        }
+        band.face_corners[k][c] = local_index_[F_(f, c)];
+        if (band.face_corners[k][c] < 0) throw std::logic_error("a face of the narrow band reaches outside it");
       }
     }
-    flux_outer[3 * points] = static_cast<int>(9 * points);
-
-    Eigen::Index incidences = 0;
-    for (int i = 0; i < band.updated_rows; ++i) incidences += t.vertex_faces[band.vertices[i]].size();
-    band.divergence.resize(band.updated_rows, 3 * points);
-    band.divergence.resizeNonZeros(3 * incidences);
-    band.face_mass.resize(band.updated_rows, points);
-    band.face_mass.resizeNonZeros(incidences);
-    band.lumped.resize(band.updated_rows);
-    int *div_outer = band.divergence.outerIndexPtr(), *div_inner = band.divergence.innerIndexPtr();
-    int *mass_outer = band.face_mass.outerIndexPtr(), *mass_inner = band.face_mass.innerIndexPtr();
-    double *div_value = band.divergence.valuePtr(), *mass_value = band.face_mass.valuePtr();
-    int div_entries = 0, mass_entries = 0;
-    std::vector<std::pair<int, int>> around;  // (local face, corner of the vertex in it), by face
+    band.inverse_lumped.resize(band.updated_rows);
+    band.inverse_mass.resize(band.updated_rows);
     for (int i = 0; i < band.updated_rows; ++i) {
       const int v = band.vertices[i];
-      around.clear();
       double lumped = 0;
-      for (int f : t.vertex_faces[v]) {
-        around.emplace_back(face_index_[f], F_(f, 0) == v ? 0 : (F_(f, 1) == v ? 1 : 2));
-        lumped += area[face_index_[f]] / 3;
-      }
-      std::sort(around.begin(), around.end());
-      band.lumped(i) = lumped;
+      for (int f : t.vertex_faces[v]) lumped += band.face_area(face_index_[f]) / 3;
+      band.inverse_lumped(i) = 1 / lumped;
       // Selective mass scaling: a vertex too stiff for the explicit step gets a larger lumped mass.
-      const double scaled = mass_scaling_ ? lumped * std::max(1.0, dt_ * row_bound_(v) / kMassScaling) : lumped;
-      div_outer[i] = div_entries;
-      mass_outer[i] = mass_entries;
-      for (const auto& [k, c] : around) {
-        mass_inner[mass_entries] = k;
-        mass_value[mass_entries++] = area[k] / 3 / lumped;
-        for (int x = 0; x < 3; ++x) {
-          div_inner[div_entries] = 3 * k + x;
-          div_value[div_entries++] = -area[k] * basis[k][c](x) / scaled;
-        }
-      }
+      band.inverse_mass(i) = mass_scaling_ ? 1 / (lumped * std::max(1.0, dt_ * row_bound_(v) / kMassScaling)) : 1 / lumped;
     }
-    div_outer[band.updated_rows] = div_entries;
-    mass_outer[band.updated_rows] = mass_entries;
     for (int f : faces) face_index_[f] = -1;
+    band.evolved.resize(band.updated_rows);
+    for (int i = 0; i < band.updated_rows; ++i) band.evolved[i] = i;
+    band.active_faces = static_cast<int>(points);
+    if (options_.scheme == Scheme::SemiImplicit) assemble_weak_operators(band, band.flux, band.divergence);
   }
   for (int v : band.vertices) local_index_[v] = -1;
+}
+
+// The weak form's operators over the band's evolved rows and active faces, as sparse matrices: flux = the P1
+// face gradients (3 rows per face, x y z), divergence = -M^-1 P^T diag(area) (one row per evolved row).
+void LevelSetFlow::assemble_weak_operators(const Band& band, SparseMatrix& flux, SparseMatrix& divergence) const {
+  std::vector<Eigen::Triplet<double>> flux_entries, divergence_entries;
+  std::vector<int> row_of(band.vertices.size(), -1);
+  for (size_t r = 0; r < band.evolved.size(); ++r) row_of[band.evolved[r]] = static_cast<int>(r);
+  for (int k = 0; k < band.active_faces; ++k)
+    for (int c = 0; c < 3; ++c) {
+      const int j = band.face_corners[k][c];
+      for (int x = 0; x < 3; ++x) {
+        const double value = band.face_basis[9 * k + 3 * c + x];
+        flux_entries.emplace_back(3 * k + x, j, value);
+        if (row_of[j] >= 0) divergence_entries.emplace_back(row_of[j], 3 * k + x, -band.face_area(k) * value * band.inverse_mass(j));
+      }
+    }
+  flux.resize(3 * band.active_faces, static_cast<Eigen::Index>(band.vertices.size()));
+  flux.setFromTriplets(flux_entries.begin(), flux_entries.end());
+  divergence.resize(static_cast<Eigen::Index>(band.evolved.size()), 3 * band.active_faces);
+  divergence.setFromTriplets(divergence_entries.begin(), divergence_entries.end());
 }
 
 void LevelSetFlow::index_bands() {
@@ -373,6 +365,91 @@ void LevelSetFlow::index_bands() {
   for (size_t i = 0; i < band_vertices_.size(); ++i) {
     band_slot_[band_vertices_[i]] = static_cast<int>(i);
     local_index_[band_vertices_[i]] = -1;
+  }
+  share_interfaces();
+}
+
+void LevelSetFlow::share_interfaces() {
+  if (options_.scheme != Scheme::Explicit || options_.divergence != Divergence::Weak) return;
+  auto nu = [&](int phase) { return balloon_phase_[phase] ? options_.balloon : 0.0; };
+  for (auto& band : bands_) {
+    band.mirrored.clear();
+    band.balloon_rate.resize(band.updated_rows);
+    for (int i = 0; i < band.updated_rows; ++i) band.balloon_rate(i) = nu(band.phase) * g_(band.vertices[i]);
+  }
+  // A row of band b is mirrored from band a < b when a and b are the only bands at its vertex and at all of its
+  // neighbours (the faces its step reads), and both evolve it. The projection then leaves phi_b = -phi_a there,
+  // and the flow is odd in phi, so a's step is b's step negated. The balloon term is even: the projection of the
+  // two steps would give a's row nu_a - (nu_a + nu_b) / 2, which a now takes alone.
+  if (options_.evolve_interfaces_once) {
+    const auto& neighbours = ops_.topology.vertex_neighbors;
+    auto pair_at = [&](int slot, int& a, int& b) {
+      if (slot < 0 || entry_offset_[slot + 1] - entry_offset_[slot] != 2) return false;
+      a = entry_band_[entry_offset_[slot]];  // entries are in band order
+      b = entry_band_[entry_offset_[slot] + 1];
+      return true;
+    };
+    for (size_t slot = 0; slot < band_vertices_.size(); ++slot) {
+      int a, b;
+      if (!pair_at(static_cast<int>(slot), a, b)) continue;
+      const int ia = entry_local_[entry_offset_[slot]], ib = entry_local_[entry_offset_[slot] + 1];
+      if (ia >= bands_[a].updated_rows || ib >= bands_[b].updated_rows) continue;
+      const int v = band_vertices_[slot];
+      bool shared = true;
+      for (int w : neighbours[v]) {
+        int wa, wb;
+        shared = shared && pair_at(band_slot_[w], wa, wb) && wa == a && wb == b;
+      }
+      if (!shared) continue;
+      bands_[b].mirrored.push_back({ib, a, ia});
+      bands_[a].balloon_rate(ia) = 0.5 * (nu(a) - nu(b)) * g_(v);
+    }
+  }
+  // Evolved rows, and the faces around them first so that the step reads a prefix of the face arrays.
+  std::vector<char> evolved;
+  std::vector<int> order;
+  for (auto& band : bands_) {
+    evolved.assign(band.vertices.size(), 0);
+    for (int i = 0; i < band.updated_rows; ++i) evolved[i] = 1;
+    for (const auto& m : band.mirrored) evolved[m.row] = 0;
+    band.evolved.clear();
+    for (int i = 0; i < band.updated_rows; ++i)
+      if (evolved[i]) band.evolved.push_back(i);
+    const auto faces = static_cast<int>(band.face_corners.size());
+    order.clear();
+    for (int pass = 0; pass < 2; ++pass)
+      for (int k = 0; k < faces; ++k) {
+        const auto& c = band.face_corners[k];
+        if ((evolved[c[0]] || evolved[c[1]] || evolved[c[2]]) == (pass == 0)) order.push_back(k);
+      }
+    band.active_faces = 0;
+    for (int k = 0; k < faces; ++k) {
+      const auto& c = band.face_corners[k];
+      band.active_faces += evolved[c[0]] || evolved[c[1]] || evolved[c[2]];
+    }
+    const auto corners = band.face_corners;
+    const auto basis = band.face_basis;
+    const Vector area = band.face_area, g = band.flux_g;
+    for (int k = 0; k < faces; ++k) {
+      band.face_corners[k] = corners[order[k]];
+      std::copy_n(&basis[9 * order[k]], 9, &band.face_basis[9 * k]);
+      band.face_area(k) = area(order[k]);
+      band.flux_g(k) = g(order[k]);
+    }
+  }
+}
+
+// At vertices where only two phases' bands reach, the projection's shift: phi_b = -phi_a, the zero set unchanged
+// (both are distances to the same curve). After a reinitialisation this makes a mirrored row's step exact at once.
+void LevelSetFlow::antisymmetrise() {
+  for (size_t slot = 0; slot < band_vertices_.size(); ++slot) {
+    const int e = entry_offset_[slot];
+    if (entry_offset_[slot + 1] - e != 2) continue;
+    double& x = bands_[entry_band_[e]].phi(entry_local_[e]);
+    double& y = bands_[entry_band_[e + 1]].phi(entry_local_[e + 1]);
+    const double half = 0.5 * (x - y);
+    x = half;
+    y = -half;
   }
 }
 
@@ -401,9 +478,59 @@ void LevelSetFlow::evolve(Band& band) {
                            "scheme");
 }
 
+// |grad phi| at each updated row i: the area-weighted mean of the face gradients' Q around it (first order, like
+// the P1 flux). A harmonic mean (the lumped mass of Walkington's scheme) is smaller wherever a face straddles a
+// ridge of phi and delays pinch-offs (a thin bar then splits too late).
+void LevelSetFlow::vertex_norms(const Band& band, const Vector& face_q, Vector& accumulator, Vector& norm) const {
+  accumulator.setZero(static_cast<Eigen::Index>(band.vertices.size()));
+  for (int k = 0; k < band.active_faces; ++k)
+    for (int j : band.face_corners[k]) accumulator(j) += band.face_area(k) / 3 * face_q(k);
+  norm = accumulator.head(band.updated_rows).cwiseProduct(band.inverse_lumped);
+}
+
+// Eq. 4 of the explicit weak scheme in place, fused over the faces: one pass for the face gradients, whole-array
+// passes for Q and the weights (a square root and a division per face vectorise that way), one pass scattering the
+// flux divergence and the |grad phi| means to the corners, one over the evolved rows.
+void LevelSetFlow::explicit_weak_step(Band& band) {
+  Band::Work& w = band.work;
+  const int faces = band.active_faces;
+  const double* phi = band.phi.data();
+  w.grad.resize(3 * faces);
+  w.face_q.resize(faces);
+  for (int k = 0; k < faces; ++k) {
+    const auto& c = band.face_corners[k];
+    const double* b = &band.face_basis[9 * k];
+    const double p0 = phi[c[0]], p1 = phi[c[1]], p2 = phi[c[2]];
+    const double gx = b[0] * p0 + b[3] * p1 + b[6] * p2;
+    const double gy = b[1] * p0 + b[4] * p1 + b[7] * p2;
+    const double gz = b[2] * p0 + b[5] * p1 + b[8] * p2;
+    w.grad(3 * k) = gx;
+    w.grad(3 * k + 1) = gy;
+    w.grad(3 * k + 2) = gz;
+    w.face_q(k) = gx * gx + gy * gy + gz * gz;
+  }
+  w.face_q = (w.face_q.array() + options_.epsilon * options_.epsilon).sqrt();
+  w.point_weight = band.face_area.head(faces).cwiseProduct(band.flux_g.head(faces)).cwiseQuotient(w.face_q);
+  const auto size = static_cast<Eigen::Index>(band.vertices.size());
+  w.div.setZero(size);
+  w.norm.setZero(size);
+  for (int k = 0; k < faces; ++k) {
+    const auto& c = band.face_corners[k];
+    const double* b = &band.face_basis[9 * k];
+    const double gx = w.grad(3 * k), gy = w.grad(3 * k + 1), gz = w.grad(3 * k + 2);
+    const double weight = w.point_weight(k), q = band.face_area(k) / 3 * w.face_q(k);
+    for (int j = 0; j < 3; ++j) {
+      w.div(c[j]) += weight * (b[3 * j] * gx + b[3 * j + 1] * gy + b[3 * j + 2] * gz);
+      w.norm(c[j]) += q;
+    }
+  }
+  for (int i : band.evolved)
+    band.phi(i) += dt_ * w.norm(i) * band.inverse_lumped(i) * (-w.div(i) * band.inverse_mass(i) - band.balloon_rate(i));
+}
+
 // Eq. 4 (+ the balloon of Section 7.1): phi_t = |grad phi| div(g grad phi / |grad phi|) - nu g |grad phi|, one step
-// of length dt: explicit in place in band.phi, semi-implicit into band.work.update. False when the semi-implicit
-// solve did not converge.
+// of length dt for the paper's divergence and the semi-implicit scheme: explicit in place in band.phi,
+// semi-implicit into band.work.update. False when the semi-implicit solve did not converge.
 bool LevelSetFlow::advance(Band& band, double dt) {
   const bool paper = options_.divergence == Divergence::Paper;
   const SparseMatrix& flux_op = paper ? band.G : band.flux;
@@ -429,14 +556,8 @@ bool LevelSetFlow::advance(Band& band, double dt) {
     w.weight.resize(3 * points);
     Points(w.weight.data(), 3, points).rowwise() = w.point_weight.transpose();
   }
-  w.norm.resize(updated);
   if (paper) w.norm = w.face_q.head(updated);
-  if (!paper) {
-    // |grad phi| at vertex i: the area-weighted mean of the face gradients' Q around it (first order, like the
-    // P1 flux). A harmonic mean (the lumped mass of Walkington's scheme) is smaller wherever a face straddles a
-    // ridge of phi and delays pinch-offs (a thin bar then splits too late).
-    w.norm.noalias() = band.face_mass * w.face_q;
-  }
+  else vertex_norms(band, w.face_q, w.div, w.norm);
   if (explicit_step) {
     // In place: row i reads only its own old value.
     w.div.noalias() = band.divergence * w.grad;
@@ -482,7 +603,7 @@ bool LevelSetFlow::advance(Band& band, double dt) {
     solve = bicgstab(apply_M, w.inverse_diagonal, w.rhs, w.update, 1e-6, 300, w.solver);
   } else {
     // Rows scaled by S = M / norm: S (I - dt A_uu) = S + dt P_u^T diag(area g / Q) P_u, symmetric positive definite.
-    w.scale = band.lumped.cwiseQuotient(w.norm);
+    w.scale = band.inverse_lumped.cwiseProduct(w.norm).cwiseInverse();
     w.rhs.array() *= w.scale.array();
     w.inverse_diagonal.array() /= w.scale.array();
     auto apply_scaled = [&](const Vector& x, Vector& y) {
@@ -552,23 +673,49 @@ void LevelSetFlow::project() {
 }
 
 void LevelSetFlow::step() {
+  const bool fused = options_.scheme == Scheme::Explicit && options_.divergence == Divergence::Weak;
+  for (auto& band : bands_) {
+    if (band.updated_rows == 0) continue;
+    if (!fused) evolve(band);
+    else if (!band.evolved.empty()) explicit_weak_step(band);
+  }
   for (auto& band : bands_)
-    if (band.updated_rows > 0) evolve(band);
+    for (const auto& m : band.mirrored) band.phi(m.row) = -bands_[m.band].phi(m.local);
   project();
 }
 
 double LevelSetFlow::bare_product_seconds(int repeats) const {
-  // A mean, like the steps it is compared with, so that a loaded machine's cache misses weigh on both alike.
-  double sink = 0;
-  const double start = thread_seconds();
-  for (int r = 0; r < repeats; ++r)
-    for (const auto& band : bands_) {
-      if (band.updated_rows == 0) continue;
-      const SparseMatrix& flux_op = options_.divergence == Divergence::Paper ? band.G : band.flux;
-      band.work.grad.noalias() = flux_op * band.phi;
-      band.work.div.noalias() = band.divergence * band.work.grad;
-      sink += band.work.div.size() ? band.work.div(0) : 0.0;
+  // The explicit weak step works on the faces directly: its yardstick is the same operators as sparse matrices,
+  // assembled here outside the timing.
+  std::vector<const SparseMatrix*> flux(bands_.size()), divergence(bands_.size());
+  std::vector<SparseMatrix> assembled(2 * bands_.size());
+  for (size_t b = 0; b < bands_.size(); ++b) {
+    const Band& band = bands_[b];
+    if (options_.divergence == Divergence::Paper) {
+      flux[b] = &band.G;
+      divergence[b] = &band.divergence;
+    } else if (options_.scheme == Scheme::SemiImplicit) {
+      flux[b] = &band.flux;
+      divergence[b] = &band.divergence;
+    } else {
+      assemble_weak_operators(band, assembled[2 * b], assembled[2 * b + 1]);
+      flux[b] = &assembled[2 * b];
+      divergence[b] = &assembled[2 * b + 1];
     }
+  }
+  // A mean, like the steps it is compared with, so that a loaded machine's cache misses weigh on both alike; after
+  // one untimed pass, as the steps run with the bands in cache.
+  double sink = 0;
+  double start = 0;
+  for (int r = -1; r < repeats; ++r) {
+    if (r == 0) start = thread_seconds();
+    for (size_t b = 0; b < bands_.size(); ++b) {
+      if (divergence[b]->rows() == 0) continue;
+      bands_[b].work.grad.noalias() = *flux[b] * bands_[b].phi;
+      bands_[b].work.div.noalias() = *divergence[b] * bands_[b].work.grad;
+      sink += bands_[b].work.div(0);
+    }
+  }
   const double seconds = (thread_seconds() - start) / std::max(1, repeats);
   return sink == INFINITY ? 0 : seconds;  // sink keeps the products from being optimised away
 }

@@ -223,9 +223,11 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
     // compared with the tolerance scaled by the period's duration, relative to reinit_interval steps of h^2, so
     // the small explicit steps are not mistaken for convergence.
     // The yardstick of a step's cost: one bare operator pass over this period's bands (excluded from the timings).
-    const auto bare_start = thread_seconds();
-    bare_seconds += flow.bare_product_seconds(1) * period_steps;
-    bare_overhead += seconds_since(bare_start);
+    if (options.measure_bare_product) {
+      const auto bare_start = thread_seconds();
+      bare_seconds += flow.bare_product_seconds(2) * period_steps;
+      bare_overhead += seconds_since(bare_start);
+    }
     const auto period_start = thread_seconds();
     const ZeroLevelSet current = extract();
     const auto now_crossings = crossings(current);
@@ -266,7 +268,8 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
   report.mass_scaled_vertices = flow.mass_scaled_vertices();
   report.solver_iterations = flow.solver_iterations();
   report.solver_retries = flow.solver_retries();
-  report.seconds_bare_product = report.steps > 0 ? bare_seconds / report.steps : flow.bare_product_seconds(1);
+  if (options.measure_bare_product)
+    report.seconds_bare_product = report.steps > 0 ? bare_seconds / report.steps : flow.bare_product_seconds(2);
 
   // Output: curves, vertex and face labels in the caller's labels, topology events.
   const auto output_start = thread_seconds();

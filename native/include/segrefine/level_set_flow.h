@@ -7,6 +7,7 @@
 // phi is stored only in the bands: phase a keeps the vertices within band_rings + 2 rings of its boundary.
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include "segrefine/krylov.h"
@@ -53,6 +54,10 @@ struct FlowOptions {
   double balloon = 0;
   // No phase gives up its last vertex: segments shrink to a vertex but never vanish.
   bool keep_segments = false;
+  // Explicit weak scheme: where only phases a < b meet, phi_b = -phi_a after every projection, so phase a's step
+  // gives phase b's too and b skips those rows (the same result; about half the work of a step). false evolves
+  // every phase everywhere (to compare).
+  bool evolve_interfaces_once = true;
   double epsilon = 1e-3;  // |grad U| is regularised as sqrt(|grad U|^2 + epsilon^2) (DESIGN.md note 5)
   // Converged when, over `convergence_periods` consecutive reinitialisation periods, no edge crossing of the curves
   // moved more than convergence_tolerance mean edge lengths (scaled down for periods shorter in time than
@@ -93,6 +98,10 @@ class LevelSetFlow {
   int band_size() const { return static_cast<int>(band_vertices_.size()); }
   // Vertices slowed by selective mass scaling in the explicit scheme (their steady state is unchanged).
   int mass_scaled_vertices() const { return mass_scaled_; }
+  // Rows (band vertices) the next step evolves, over all phases, and rows it takes from a lower phase's step
+  // instead (FlowOptions::evolve_interfaces_once).
+  int evolved_rows() const;
+  int mirrored_rows() const;
   // Phase bands built, the first builds included.
   int band_rebuilds() const { return rebuilds_; }
   double time_step() const { return dt_; }
@@ -112,12 +121,26 @@ class LevelSetFlow {
     std::vector<int> depth;
     int gradient_rows = 0;  // vertices[0, gradient_rows) are within band_rings: Paper mode evaluates W_grad there
     int updated_rows = 0;   // vertices[0, updated_rows) are within band_rings - 2: phi evolves there
-    // Band operators in local indices. Paper: G = the paper's W_grad rows (|grad phi| at the updated rows and
-    // the flux points), divergence = W_div of Eq. 10. Weak: flux = P1 face gradients, divergence = -M^-1 P^T
-    // diag(area), face_mass = (A_f / 3) / M_i from the faces to the updated rows. flux_g = g at the flux points.
-    SparseMatrix G, flux, divergence, face_mass;
-    Vector flux_g;
-    Vector lumped;  // Weak: the lumped area M_i of each updated row, unscaled
+    // Paper: G = the paper's W_grad rows (|grad phi| at the updated rows and the flux points), divergence = W_div
+    // of Eq. 10, flux_g = g at the flux points, all in local indices.
+    SparseMatrix G, divergence;
+    // Weak: the P1 faces around the updated rows (flux points), as corners (local indices), the gradients of the
+    // corners' hat functions (9 per face), area and mean g; the faces around evolved rows come first.
+    std::vector<std::array<int, 3>> face_corners;
+    std::vector<double> face_basis;
+    Vector face_area, flux_g;
+    Vector inverse_lumped, inverse_mass;  // per updated row: 1 / lumped area, 1 / (mass-scaled) lumped area
+    // Semi-implicit weak: the face gradients and -M^-1 P^T diag(area) as matrices.
+    SparseMatrix flux;
+    // Rows the step evolves, faces it reads, and the balloon rate nu g per updated row. In the explicit weak
+    // scheme a row where only this phase and a lower one meet is evolved by the lower one alone (`mirrored`).
+    std::vector<int> evolved;
+    int active_faces = 0;
+    Vector balloon_rate;
+    struct Mirror {
+      int row, band, local;  // phi(row) = -bands_[band].phi(local) after every step
+    };
+    std::vector<Mirror> mirrored;
     // Per-step buffers, reused so that a step allocates nothing.
     struct Work {
       Vector grad, face_q, point_weight, weight, norm, div, update, full, rhs, inverse_diagonal, scale;
@@ -129,7 +152,12 @@ class LevelSetFlow {
 
   void build_band(Band& band, const std::vector<int>& seeds);
   void signed_distance(Band& band, const std::vector<int>& crossing_faces, const Vector* previous_phi);
+  void share_interfaces();
+  void antisymmetrise();
   void evolve(Band& band);
+  void explicit_weak_step(Band& band);
+  void vertex_norms(const Band& band, const Vector& face_q, Vector& accumulator, Vector& norm) const;
+  void assemble_weak_operators(const Band& band, SparseMatrix& flux, SparseMatrix& divergence) const;
   bool advance(Band& band, double dt);
   void project();
   void index_bands();

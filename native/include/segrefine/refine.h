@@ -31,6 +31,9 @@ struct RefineOptions {
   // The paper's single level set U with alternating signs: only for segmentations whose adjacency graph is
   // two-colourable (kept to compare against; the default handles any segmentation).
   bool single_level_set = false;
+  // Measure the bare-product yardstick (RefineReport::seconds_bare_product) every period. It assembles the bands'
+  // operators as sparse matrices, work the flow itself does not need, so only benchmarks ask for it.
+  bool measure_bare_product = false;
   // Called every reinitialisation period with the fraction done and the current curves; returning false cancels
   // (refine then throws Cancelled).
   std::function<bool(double, const ZeroLevelSet&)> progress;
@@ -59,7 +62,7 @@ struct RefineReport {
   double seconds_steps = 0;         // parts of seconds_flow: flow steps, reinitialisations, and the end-of-period
   double seconds_reinitialise = 0;  // work (curve extraction, convergence test, energy, progress callback)
   double seconds_periods = 0;
-  double seconds_bare_product = 0;  // one bare band operator pass, averaged like the steps
+  double seconds_bare_product = 0;  // one bare band operator pass, averaged like the steps; 0 unless measured
   int band_size = 0;  // vertices in the bands at the end (largest over the run in max_band_size)
   int max_band_size = 0;
   int reinitialisations = 0;
