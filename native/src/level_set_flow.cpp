@@ -60,6 +60,7 @@ LevelSetFlow::LevelSetFlow(const Vertices& V, const Faces& F, const Differential
   local_index_.assign(n, -1);
   face_index_.assign(ops.topology.num_faces, -1);
   active_.assign(n, 0);
+  shared_.assign(n, 0);
   band_slot_.assign(n, -1);
   phi_scratch_ = Vector::Zero(n);
   distance_scratch_ = Vector::Constant(n, INFINITY);
@@ -193,28 +194,53 @@ void LevelSetFlow::reinitialise() {
     build_band(band, seeds);
     ++rebuilds_;
   }
-  if (rebuilt)
+  if (rebuilt) {
     for (int v : band_vertices_) band_slot_[v] = -1;
+    index_bands();
+  }
   std::fill(phase_moved_.begin(), phase_moved_.end(), 0);
   for (auto& band : bands_) {
     if (band.vertices.empty()) continue;
     const int p = band.phase;
+    // Where only a lower phase a's band also reaches, the bands describe the same curve and phi_p = -phi_a (the
+    // projection makes it so, and the mirrored rows need it): a's fresh distances are fixed seeds there, and the
+    // march covers only the rest (near junctions and single bands), entering the shared part no deeper than its rim.
+    frozen_.clear();
+    for (size_t i = 0; i < band.vertices.size(); ++i) {
+      const int slot = band_slot_[band.vertices[i]];
+      const int e = entry_offset_[slot];
+      if (entry_offset_[slot + 1] - e == 2 && entry_band_[e + 1] == p) {  // entries are in band (= phase) order
+        frozen_.emplace_back(static_cast<int>(i), e);
+        shared_[band.vertices[i]] = 1;
+      }
+    }
     for (const auto& [v, value] : corner_values[p]) phi_scratch_(v) = value;
     for (int v : band.vertices) active_[v] = 1;
-    distance_to_zero_set(V_, F_, t, phi_scratch_, &crossing[p], INFINITY, &active_, distance_scratch_, touched_,
-                         fmm_workspace_);
+    seeds_ = zero_set_seeds(V_, F_, phi_scratch_, &crossing[p]);
+    for (const auto& [i, e] : frozen_) {
+      const int v = band.vertices[i];
+      bool rim = false;
+      for (int w : t.vertex_neighbors[v]) rim = rim || !shared_[w];
+      if (rim) seeds_.emplace_back(v, std::abs(bands_[entry_band_[e]].phi(entry_local_[e])));
+      else active_[v] = 0;
+    }
+    seeds_.erase(std::remove_if(seeds_.begin(), seeds_.end(), [&](const auto& seed) { return !active_[seed.first]; }),
+                 seeds_.end());
+    fast_marching(V_, F_, t, seeds_, INFINITY, &active_, distance_scratch_, touched_, fmm_workspace_);
     band.phi.resize(static_cast<Eigen::Index>(band.vertices.size()));
     for (size_t i = 0; i < band.vertices.size(); ++i) {
       const int v = band.vertices[i];
       const double d = std::min(distance_scratch_(v), reach_);
       band.phi(i) = vertex_phases_(v) == p ? -d : d;
     }
+    for (const auto& [i, e] : frozen_) {
+      band.phi(i) = -bands_[entry_band_[e]].phi(entry_local_[e]);
+      shared_[band.vertices[i]] = 0;
+    }
     for (int v : touched_) distance_scratch_(v) = INFINITY;
     for (int v : band.vertices) active_[v] = 0;
     for (const auto& [v, value] : corner_values[p]) phi_scratch_(v) = 0;
   }
-  if (rebuilt) index_bands();
-  antisymmetrise();
   initialised_ = true;
 }
 
@@ -372,6 +398,7 @@ void LevelSetFlow::index_bands() {
 void LevelSetFlow::share_interfaces() {
   if (options_.scheme != Scheme::Explicit || options_.divergence != Divergence::Weak) return;
   auto nu = [&](int phase) { return balloon_phase_[phase] ? options_.balloon : 0.0; };
+  mirrored_slot_.assign(band_vertices_.size(), 0);
   for (auto& band : bands_) {
     band.mirrored.clear();
     band.balloon_rate.resize(band.updated_rows);
@@ -402,6 +429,7 @@ void LevelSetFlow::share_interfaces() {
       }
       if (!shared) continue;
       bands_[b].mirrored.push_back({ib, a, ia});
+      mirrored_slot_[slot] = 1;
       bands_[a].balloon_rate(ia) = 0.5 * (nu(a) - nu(b)) * g_(v);
     }
   }
@@ -436,20 +464,6 @@ void LevelSetFlow::share_interfaces() {
       band.face_area(k) = area(order[k]);
       band.flux_g(k) = g(order[k]);
     }
-  }
-}
-
-// At vertices where only two phases' bands reach, the projection's shift: phi_b = -phi_a, the zero set unchanged
-// (both are distances to the same curve). After a reinitialisation this makes a mirrored row's step exact at once.
-void LevelSetFlow::antisymmetrise() {
-  for (size_t slot = 0; slot < band_vertices_.size(); ++slot) {
-    const int e = entry_offset_[slot];
-    if (entry_offset_[slot + 1] - e != 2) continue;
-    double& x = bands_[entry_band_[e]].phi(entry_local_[e]);
-    double& y = bands_[entry_band_[e + 1]].phi(entry_local_[e + 1]);
-    const double half = 0.5 * (x - y);
-    x = half;
-    y = -half;
   }
 }
 
@@ -623,6 +637,13 @@ void LevelSetFlow::project() {
   for (size_t i = 0; i < band_vertices_.size(); ++i) {
     const int begin = entry_offset_[i], end = entry_offset_[i + 1];
     if (end - begin < 2) continue;
+    if (!mirrored_slot_.empty() && mirrored_slot_[i]) {
+      // phi_b = -phi_a exactly: the shift is 0, and only a change of sign changes the phase.
+      const Band& a = bands_[entry_band_[begin]];
+      const double value = a.phi(entry_local_[begin]);
+      const int phase = vertex_phases_(band_vertices_[i]);
+      if (phase == a.phase ? value < 0 : (phase == bands_[entry_band_[begin + 1]].phase && value > 0)) continue;
+    }
     double m1 = INFINITY, m2 = INFINITY;
     int best = -1;
     for (int e = begin; e < end; ++e) {

@@ -4,7 +4,9 @@
 // own narrow band, then projected at every vertex by subtracting the mean of the two smallest values (Zhao, Chan,
 // Merriman, Osher 1996; DESIGN.md note 8). Exactly one phase is negative at every vertex afterwards, so the phases
 // partition the mesh with no gaps or overlaps, whatever the adjacency of the segments (junctions, odd cycles).
-// phi is stored only in the bands: phase a keeps the vertices within band_rings + 2 rings of its boundary.
+// phi is stored only in the bands: phase a keeps the vertices within band_rings + 2 rings of its boundary (paper
+// mode; band_rings - 1 in the weak form). Where only two phases a < b meet, phi_b = -phi_a: b takes a's distances
+// at each reinitialisation and, in the explicit weak scheme, a's steps (FlowOptions::evolve_interfaces_once).
 #pragma once
 
 #include <array>
@@ -16,11 +18,13 @@
 
 namespace segrefine {
 
-// How div(g grad U / |grad U|) of Eq. 4 is discretised. |grad U| always comes from the paper's W_grad.
+// How div(g grad U / |grad U|) of Eq. 4 is discretised, and with it |grad U| at the vertices.
 enum class Divergence {
-  // P1 finite-element weak form with lumped areas: negative semi-definite for any mesh, so no mode can grow.
+  // P1 finite-element weak form with lumped areas: negative semi-definite for any mesh, so no mode can grow;
+  // |grad U| is the area-weighted mean of the face gradients' norms.
   Weak,
-  // The paper's W_div (Eq. 10) of the paper's W_grad: has growing modes on irregular meshes (docs/design.md).
+  // The paper's W_div (Eq. 10) of the paper's W_grad, |grad U| from W_grad: has growing modes on irregular meshes
+  // (docs/design.md).
   Paper,
 };
 
@@ -79,7 +83,7 @@ class LevelSetFlow {
 
   // ---- methods
   // Resets phi to signed distances, seeded exactly from the zero crossings (DESIGN.md note 7), so the curves do not
-  // move. A phase's band is rebuilt around its current boundary when that front has moved two rings or more since
+  // move; where only the bands of phases a < b reach, phi_b = -phi_a (one march for both). A phase's band is rebuilt around its current boundary when that front has moved two rings or more since
   // it was built; otherwise it is kept with its operators.
   void reinitialise();
   // One time step of every phase, then the projection.
@@ -153,7 +157,6 @@ class LevelSetFlow {
   void build_band(Band& band, const std::vector<int>& seeds);
   void signed_distance(Band& band, const std::vector<int>& crossing_faces, const Vector* previous_phi);
   void share_interfaces();
-  void antisymmetrise();
   void evolve(Band& band);
   void explicit_weak_step(Band& band);
   void vertex_norms(const Band& band, const Vector& face_q, Vector& accumulator, Vector& norm) const;
@@ -187,12 +190,16 @@ class LevelSetFlow {
   // Per-vertex (band, local index) entries of the vertices in some band (CSR over band_vertices_).
   std::vector<int> band_vertices_, entry_offset_, entry_band_, entry_local_;
   std::vector<int> band_slot_;  // #V: position in band_vertices_, -1 outside every band
+  std::vector<char> mirrored_slot_;  // per band vertex: its higher phase's row is mirrored (share_interfaces)
 
   // Scratch of size #V, reset after each use so that per-call work stays proportional to the band.
   std::vector<int> local_index_, face_index_;
   std::vector<char> active_;
   Vector phi_scratch_, distance_scratch_;
   std::vector<int> touched_;
+  std::vector<char> shared_;                          // #V scratch: vertices whose distance a lower phase gives
+  std::vector<std::pair<int, int>> frozen_;           // (local index, entry of the lower phase) of those vertices
+  std::vector<std::pair<int, double>> seeds_;
   FastMarchingWorkspace fmm_workspace_;
   std::vector<std::pair<int, int>> changed_;  // (vertex, new phase) found by a projection
   std::vector<int> phase_size_;               // vertices per phase (for keep_segments)
