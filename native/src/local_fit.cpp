@@ -14,16 +14,6 @@ Vec3 face_normal_area(const Vertices& V, const Faces& F, int f) {
   return 0.5 * (b - a).cross(c - a);
 }
 
-// +1 if faces f and g (sharing edge a-b) are wound consistently, i.e. traverse a-b in opposite directions.
-int relative_winding(const Faces& F, int f, int g, int a, int b) {
-  auto forward = [&](int face) {
-    for (int k = 0; k < 3; ++k)
-      if (F(face, k) == a && F(face, (k + 1) % 3) == b) return true;
-    return false;
-  };
-  return forward(f) != forward(g) ? 1 : -1;
-}
-
 // Basis (t1, t2) of the plane orthogonal to n, deterministic: t1 from the first neighbour's direction.
 void tangent_basis(const Vec3& n, const Vec3& towards, Vec3& t1, Vec3& t2) {
   Vec3 d = towards - towards.dot(n) * n;
@@ -44,19 +34,39 @@ struct FirstForm {
   double E, F, G, det;
 };
 
-// One candidate fit: its condition number and the height's coefficients (paper's order).
+// One candidate fit: whether it is well-conditioned, and then the height's coefficients (paper's order).
 struct Solution {
   bool ok = false;
-  double condition = 0.0;
   Eigen::Matrix<double, 6, 1> coefficients = Eigen::Matrix<double, 6, 1>::Zero();
 };
+
+// Whether the 2-norm condition number of the triangular R, sqrt(lambda_max / lambda_min) of R^T R, is at most
+// max_condition. The Frobenius one, ||R||_F ||R^-1||_F, bounds it from above (by at most a factor D) and costs a
+// small triangular inverse, where the eigenvalue solve costs about 20 times as much: typical fits (condition 5-50)
+// are accepted by the bound, and the solve decides only the rest.
+template <int D>
+bool well_conditioned(const Eigen::Matrix<double, D, D>& R, double max_condition) {
+  // Column j of R^-1 by back substitution (Eigen's matrix solve takes its blocked, dynamic-size path here).
+  double inverse_norm2 = 0;
+  Eigen::Matrix<double, D, 1> x;
+  for (int j = 0; j < D; ++j) {
+    x(j) = 1 / R(j, j);
+    for (int i = j - 1; i >= 0; --i) x(i) = -R.row(i).segment(i + 1, j - i).dot(x.segment(i + 1, j - i)) / R(i, i);
+    inverse_norm2 += x.head(j + 1).squaredNorm();
+  }
+  if (R.norm() * std::sqrt(inverse_norm2) <= max_condition) return true;  // false for a singular R (inf or NaN)
+  const Eigen::Matrix<double, D, 1> eigenvalues =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, D, D>>(R.transpose() * R, Eigen::EigenvaluesOnly)
+          .eigenvalues();
+  return eigenvalues(0) > 0 && std::sqrt(eigenvalues(D - 1) / eigenvalues(0)) <= max_condition;
+}
 
 // Least-squares fit of Eq. 7 (linear: D = 3) or Eq. 8 (quadratic: D = 6), rows in the paper's order, with at most
 // MaxRows points (Eigen::Dynamic: any number), so that the common supports live on the stack.
 // u, v are scaled by the support radius before solving, which makes the condition number scale-free.
-// A = Q R (Householder): the condition number of A is that of the D x D factor R (from the eigenvalues of R^T R, a
-// fixed-size solve). The fit's pseudo-inverse is phi = diag(scale) R^-1 Q_thin^T; only the two rows the gradient needs
-// are formed (as Q [R^-T s_r e_r; 0]) and only when `weights` is given.
+// A = Q R (Householder): the condition number of A is that of the D x D factor R (see well_conditioned). The fit's
+// pseudo-inverse is phi = diag(scale) R^-1 Q_thin^T; only the two rows the gradient needs are formed (as
+// Q [R^-T s_r e_r; 0]) and only when `weights` is given.
 template <int D, int MaxRows>
 Solution solve(const LocalPoints& p, const LocalFit& frame, double max_condition, std::vector<double>* weights) {
   using Design = Eigen::Matrix<double, Eigen::Dynamic, D, Eigen::ColMajor, MaxRows, D>;
@@ -78,11 +88,7 @@ Solution solve(const LocalPoints& p, const LocalFit& frame, double max_condition
   }
   const Eigen::HouseholderQR<Design> qr(A);
   const Eigen::Matrix<double, D, D> R = qr.matrixQR().template topRows<D>().template triangularView<Eigen::Upper>();
-  const Eigen::Matrix<double, D, 1> eigenvalues =
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, D, D>>(R.transpose() * R, Eigen::EigenvaluesOnly)
-          .eigenvalues();
-  out.condition = eigenvalues(0) > 0 ? std::sqrt(eigenvalues(D - 1) / eigenvalues(0)) : INFINITY;
-  if (!(out.condition <= max_condition)) return out;
+  if (!well_conditioned(R, max_condition)) return out;
   out.ok = true;
   const Column qth = qr.householderQ().transpose() * h;
   const Eigen::Matrix<double, D, 1> c = R.template triangularView<Eigen::Upper>().solve(qth.template head<D>());
@@ -165,7 +171,7 @@ struct FitScratch {
   std::vector<double> weights;  // 3 by #support, column-major
 };
 
-// Fits vertex v (frame, kind, condition, curvatures); returns the chosen support (one of scratch's rings).
+// Fits vertex v (frame, kind, curvatures); returns the chosen support (one of scratch's rings).
 const std::vector<int>& fit_vertex(const Vertices& V, const MeshTopology& t, int v, const Vec3& normal,
                                    const FitOptions& options, bool with_weights, FitScratch& s, LocalFit& fit) {
   fit.normal = normal;
@@ -187,7 +193,6 @@ const std::vector<int>& fit_vertex(const Vertices& V, const MeshTopology& t, int
     local_points(V, *c.support, fit, s.points);
     const Solution solution = c.quadratic ? solve_any<6>(s.points, fit, options.max_condition, weights)
                                           : solve_any<3>(s.points, fit, options.max_condition, weights);
-    fit.condition = solution.condition;
     if (!solution.ok) continue;
     fit.kind = c.kind;
     if (c.quadratic) principal_curvatures(solution.coefficients, fit);
@@ -200,32 +205,11 @@ const std::vector<int>& fit_vertex(const Vertices& V, const MeshTopology& t, int
 
 std::vector<Vec3> vertex_normals(const Vertices& V, const Faces& F, const MeshTopology& topology) {
   std::vector<Vec3> normals(topology.num_vertices);
-  std::vector<int> sign;
+  FanWalk walk;  // the fan is connected (validated), so every face gets its winding relative to the first
   for (int v = 0; v < topology.num_vertices; ++v) {
-    const auto& faces = topology.vertex_faces[v];
-    sign.assign(faces.size(), 0);
-    sign[0] = 1;
-    // Walk the fan: faces sharing an edge at v get their relative winding (the fan is connected, validated).
-    for (bool changed = true; changed;) {
-      changed = false;
-      for (size_t i = 0; i < faces.size(); ++i) {
-        if (sign[i] == 0) continue;
-        for (size_t j = 0; j < faces.size(); ++j) {
-          if (sign[j] != 0) continue;
-          for (int k = 0; k < 3; ++k) {
-            const int w = F(faces[i], k);
-            if (w == v) continue;
-            bool shares = false;
-            for (int l = 0; l < 3; ++l) shares |= F(faces[j], l) == w;
-            if (shares) {
-              sign[j] = sign[i] * relative_winding(F, faces[i], faces[j], v, w);
-              changed = true;
-              break;
-            }
-          }
-        }
-      }
-    }
+    const IndexRange faces = topology.vertex_faces[v];
+    walk(topology, F, v);
+    const std::vector<int>& sign = walk.winding;
     Vec3 n = Vec3::Zero();
     for (size_t i = 0; i < faces.size(); ++i) n += sign[i] * face_normal_area(V, F, faces[i]);
     // A fan folded flat onto itself has no normal; fall back to the first face's.

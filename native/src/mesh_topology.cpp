@@ -45,43 +45,18 @@ void check_geometry(const Vertices& V, const Faces& F) {
   }
 }
 
-// Scratch buffers of check_vertex_fan, reused across vertices.
-struct FanScratch {
-  std::vector<std::array<int, 2>> spokes;
-  std::vector<int> parent;
-};
-
 // Faces around v must be one fan: connected through edges incident to v.
-void check_vertex_fan(const MeshTopology& t, const Faces& F, int v, FanScratch& scratch) {
-  const IndexRange faces = t.vertex_faces[v];
-  if (faces.empty()) {
+void check_vertex_fan(const MeshTopology& t, const Faces& F, int v, FanWalk& walk) {
+  if (t.vertex_faces[v].empty()) {
     std::ostringstream s;
     s << "vertex " << v << " is not used by any face";
     reject(s.str());
   }
-  // (other vertex, position of the face in the fan), sorted: faces sharing an edge at v become neighbours.
-  auto& spokes = scratch.spokes;
-  spokes.clear();
-  for (size_t i = 0; i < faces.size(); ++i)
-    for (int k = 0; k < 3; ++k)
-      if (F(faces[i], k) != v) spokes.push_back({F(faces[i], k), static_cast<int>(i)});
-  std::sort(spokes.begin(), spokes.end());
-  auto& parent = scratch.parent;
-  parent.resize(faces.size());
-  std::iota(parent.begin(), parent.end(), 0);
-  auto find = [&](int i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  };
-  for (size_t i = 1; i < spokes.size(); ++i)
-    if (spokes[i][0] == spokes[i - 1][0]) parent[find(spokes[i][1])] = find(spokes[i - 1][1]);
-  const int root = find(0);
-  for (size_t i = 1; i < faces.size(); ++i)
-    if (find(static_cast<int>(i)) != root) {
-      std::ostringstream s;
-      s << "vertex " << v << " is non-manifold: its faces form more than one fan";
-      reject(s.str());
-    }
+  if (walk(t, F, v) != t.vertex_faces[v].size()) {
+    std::ostringstream s;
+    s << "vertex " << v << " is non-manifold: its faces form more than one fan";
+    reject(s.str());
+  }
 }
 
 // Rows of a CSR from their sizes: offsets only, indices sized but not filled.
@@ -100,15 +75,25 @@ std::array<int, 2> half_edge(const Faces& F, int slot) {
   return {std::min(a, b), std::max(a, b)};
 }
 
-// Half-edge slots bucketed by their smaller vertex, each bucket in slot order (a stable counting sort).
-Adjacency half_edges_by_smaller_vertex(const Faces& F, int num_vertices) {
+// Half-edge slots bucketed by their smaller vertex, each bucket in slot order (a stable counting sort), with each
+// entry's larger vertex alongside (so matching an edge reads no face).
+struct HalfEdgeBuckets {
+  Adjacency slots;
+  std::vector<int> larger;  // parallel to slots.indices
+};
+
+HalfEdgeBuckets half_edges_by_smaller_vertex(const Faces& F, int num_vertices) {
   const int slots = 3 * static_cast<int>(F.rows());
   std::vector<int> count(num_vertices, 0);
   for (int s = 0; s < slots; ++s) ++count[half_edge(F, s)[0]];
-  Adjacency buckets = rows_of_size(count);
+  HalfEdgeBuckets buckets{rows_of_size(count), std::vector<int>(slots)};
   std::vector<int>& fill = count;
-  std::copy(buckets.offsets.begin(), buckets.offsets.end() - 1, fill.begin());
-  for (int s = 0; s < slots; ++s) buckets.indices[fill[half_edge(F, s)[0]]++] = s;
+  std::copy(buckets.slots.offsets.begin(), buckets.slots.offsets.end() - 1, fill.begin());
+  for (int s = 0; s < slots; ++s) {
+    const auto [lo, hi] = half_edge(F, s);
+    buckets.larger[fill[lo]] = hi;
+    buckets.slots.indices[fill[lo]++] = s;
+  }
   return buckets;
 }
 
@@ -116,7 +101,7 @@ Adjacency half_edges_by_smaller_vertex(const Faces& F, int num_vertices) {
 // the first match in its bucket: no hash table, no allocation per edge.
 void build_edges(const Faces& F, MeshTopology& t) {
   const int slots = 3 * t.num_faces;
-  const Adjacency buckets = half_edges_by_smaller_vertex(F, t.num_vertices);
+  const HalfEdgeBuckets buckets = half_edges_by_smaller_vertex(F, t.num_vertices);
   t.face_edges.resize(t.num_faces, 3);
   int* edge_of_slot = t.face_edges.data();  // row-major: slot 3f + k is face_edges(f, k)
   std::vector<std::array<int, 2>> edges, edge_faces;
@@ -124,12 +109,9 @@ void build_edges(const Faces& F, MeshTopology& t) {
   edge_faces.reserve(slots / 2 + 8);
   for (int s = 0; s < slots; ++s) {
     const auto [lo, hi] = half_edge(F, s);
-    int first = s;
-    for (int other : buckets[lo])
-      if (half_edge(F, other)[1] == hi) {
-        first = other;
-        break;
-      }
+    int match = buckets.slots.offsets[lo];  // s itself is in the bucket: the scan stops at it at the latest
+    while (buckets.larger[match] != hi) ++match;
+    const int first = buckets.slots.indices[match];
     const int f = s / 3;
     if (first == s) {
       edge_of_slot[s] = static_cast<int>(edges.size());
@@ -202,9 +184,38 @@ MeshTopology build_topology(const Vertices& V, const Faces& F) {
   build_edges(F, t);
   build_vertex_faces(F, t);
   build_vertex_neighbors(t);
-  FanScratch scratch;
-  for (int v = 0; v < t.num_vertices; ++v) check_vertex_fan(t, F, v, scratch);
+  FanWalk walk;
+  for (int v = 0; v < t.num_vertices; ++v) check_vertex_fan(t, F, v, walk);
   return t;
+}
+
+size_t FanWalk::operator()(const MeshTopology& t, const Faces& F, int v) {
+  const IndexRange faces = t.vertex_faces[v];
+  corners.resize(faces.size());
+  for (size_t i = 0; i < faces.size(); ++i) {
+    const int f = faces[i], k = F(f, 0) == v ? 0 : F(f, 1) == v ? 1 : 2;
+    corners[i] = {F(f, k == 2 ? 0 : k + 1), F(f, k == 0 ? 2 : k - 1)};
+  }
+  winding.assign(faces.size(), 0);
+  winding[0] = 1;
+  queue.assign(1, 0);
+  for (size_t head = 0; head < queue.size(); ++head) {
+    const int i = queue[head];
+    const auto [a, b] = corners[i];
+    for (size_t j = 0; j < faces.size(); ++j) {
+      if (winding[j] != 0) continue;
+      const auto [c, d] = corners[j];
+      // Faces sharing edge (v, w) are wound alike when they traverse it in opposite directions.
+      if (a == d || b == c)
+        winding[j] = winding[i];
+      else if (a == c || b == d)
+        winding[j] = -winding[i];
+      else
+        continue;
+      queue.push_back(static_cast<int>(j));
+    }
+  }
+  return queue.size();
 }
 
 std::vector<int> k_ring(const MeshTopology& topology, const std::vector<int>& seeds, int k) {

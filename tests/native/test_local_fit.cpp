@@ -1,6 +1,8 @@
 // Local frames, fit selection (DESIGN.md note 2) and the curvature sign convention (note 4).
 #include <gtest/gtest.h>
 
+#include <Eigen/SVD>
+
 #include "segrefine/operators.h"
 #include "test_meshes.h"
 
@@ -25,9 +27,34 @@ TEST(LocalFit, SupportGrowsWhereTheOneRingIsTooSmall) {
     if (is_quadratic(fit.kind)) EXPECT_GE(fit.support.size(), 6u) << "vertex " << v;
     if (one_ring < 6) EXPECT_NE(fit.kind, FitKind::Quadratic) << "vertex " << v;
     if (!ops.topology.is_boundary_vertex[v]) EXPECT_EQ(fit.kind, FitKind::Quadratic) << "vertex " << v;
-    EXPECT_LE(fit.condition, FitOptions{}.max_condition);
   }
   EXPECT_EQ(ops.fits[nx].kind, FitKind::QuadraticTwoRing);  // corner (1, 0): valence 2
+}
+
+// The 1-ring quadratic fit is kept exactly when the 2-norm condition number of its scaled design matrix is within
+// max_condition (the cheaper Frobenius bound, larger by 1.5-2 here, must not decide near the threshold).
+TEST(LocalFit, SelectionFollowsTheTwoNormConditionNumber) {
+  auto mesh = test_meshes::grid(6, 6);
+  test_meshes::jitter_grid(mesh, 6, 6, 0.2, 7);
+  const int v = 3 * 7 + 3;  // interior
+  const auto ops = operators_of(mesh);
+  const LocalFit& fit = ops.fits[v];
+  ASSERT_EQ(fit.kind, FitKind::Quadratic);
+  const int n = static_cast<int>(fit.support.size());
+  Eigen::MatrixXd uv(n, 2);
+  for (int i = 0; i < n; ++i) {
+    const Vec3 d = Vec3(mesh.V.row(fit.support[i])) - Vec3(mesh.V.row(v));
+    uv.row(i) << d.dot(fit.t1), d.dot(fit.t2);
+  }
+  uv /= uv.rowwise().norm().maxCoeff();
+  Eigen::MatrixXd A(n, 6);
+  A << uv.col(0).cwiseAbs2(), uv.col(0).cwiseProduct(uv.col(1)), uv.col(1).cwiseAbs2(), uv, Vector::Ones(n);
+  const Vector sigma = Eigen::JacobiSVD<Eigen::MatrixXd>(A).singularValues();
+  const double condition = sigma(0) / sigma(5);
+  for (const double factor : {1 + 1e-9, 1 - 1e-9}) {
+    const auto lean = build_operators(mesh.V, mesh.F, FitOptions{factor * condition}, OperatorOptions{false, false});
+    EXPECT_EQ(lean.fits[v].kind == FitKind::Quadratic, factor > 1) << "max_condition " << factor << " x " << condition;
+  }
 }
 
 // A one-quad-wide strip has all its points on two lines, so no quadratic fits: every vertex falls back to a linear

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <stdexcept>
 #include <vector>
 
@@ -78,6 +79,30 @@ TEST(MeshTopology, RejectsNonManifoldEdgeAndVertex) {
   Faces G(2, 3);
   G << 0, 1, 2, 0, 3, 4;
   EXPECT_NE(error_of(W, G).find("vertex 0 is non-manifold"), std::string::npos);
+}
+
+// Around a vertex whose faces are wound at random, the walk gives each face its winding relative to the first.
+TEST(MeshTopology, FanWalkFindsRelativeWindings) {
+  for (const bool closed : {true, false}) {
+    const int k = 7;
+    Vertices V(k + 1, 3);
+    V.row(0) << 0, 0, 0.3;
+    for (int i = 0; i < k; ++i) V.row(i + 1) << std::cos(2 * M_PI * i / k), std::sin(2 * M_PI * i / k), 0;
+    const int faces = closed ? k : k - 1;
+    Faces F(faces, 3);
+    const std::vector<int> flip = {1, -1, -1, 1, -1, 1, 1};
+    for (int i = 0; i < faces; ++i) {
+      const int a = i + 1, b = (i + 1) % k + 1;
+      if (flip[i] > 0)
+        F.row(i) << 0, a, b;
+      else
+        F.row(i) << b, a, 0;
+    }
+    const MeshTopology t = build_topology(V, F);
+    FanWalk walk;
+    ASSERT_EQ(walk(t, F, 0), static_cast<size_t>(faces));
+    for (int i = 0; i < faces; ++i) EXPECT_EQ(walk.winding[i], flip[i] * flip[0]) << "face " << i;
+  }
 }
 
 TEST(MeshTopology, RejectsUnusedVertex) {

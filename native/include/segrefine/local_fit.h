@@ -18,8 +18,7 @@ enum class FitKind : int { Quadratic = 0, QuadraticTwoRing = 1, Linear = 2, Line
 struct LocalFit {
   IndexRange support;  // vertex ids; support[0] is the centre vertex (a view into the LocalFits holding this fit)
   FitKind kind = FitKind::Quadratic;
-  double condition = 1.0;  // 2-norm condition number of the (radius-scaled) design matrix
-  Vec3 normal, t1, t2;     // frame: normal from the fan of faces, t1/t2 span the tangent plane
+  Vec3 normal, t1, t2;  // frame: normal from the fan of faces, t1/t2 span the tangent plane
   // Principal curvatures of the fitted geometry with respect to `normal`, positive where the surface bends away
   // from the normal (a sphere is positive with outward normals). Zero for linear fits.
   double k_min = 0.0, k_max = 0.0;

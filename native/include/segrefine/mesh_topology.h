@@ -1,7 +1,7 @@
 // Mesh connectivity and input validation.
 #pragma once
 
-#include <array>  // kept for the files that include this header and use std::array
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -67,6 +67,17 @@ struct MeshTopology {
 // faces, and vertices whose faces do not form a single fan. Unreferenced vertices are rejected too (no geometry to
 // fit there). Meshes with boundary are valid.
 MeshTopology build_topology(const Vertices& V, const Faces& F);
+
+// Walks the faces around a vertex across its edges (storage reused across vertices).
+struct FanWalk {
+  // Walks v's faces from vertex_faces[v][0]; returns how many were reached (all of them iff they form one fan).
+  size_t operator()(const MeshTopology& topology, const Faces& F, int v);
+  // winding[i]: the winding of face vertex_faces[v][i] relative to the first face's (+1 same, -1 opposite; 0 if not
+  // reached), as seen across the edges walked.
+  std::vector<int> winding;
+  std::vector<int> queue;                   // scratch
+  std::vector<std::array<int, 2>> corners;  // scratch: face i runs v -> corners[i][0] -> corners[i][1] -> v
+};
 
 // Vertices within k edge hops of the seeds (seeds included), sorted.
 std::vector<int> k_ring(const MeshTopology& topology, const std::vector<int>& seeds, int k);
