@@ -82,8 +82,10 @@ def summary(report, wall=None):
 
 
 def run(sr, V, F, labels, **options):
+    """One refine; the bare-product yardstick is measured unless measure_bare_product=False (its assembly adds to
+    cpu, not to the report's seconds)."""
     start, start_cpu = time.perf_counter(), time.process_time()
-    result = sr.refine(V, F, labels, **options)
+    result = sr.refine(V, F, labels, **{"measure_bare_product": True, **options})
     out = summary(result["report"], time.perf_counter() - start)
     # busy = cpu / wall is how much of the wall time the process actually ran.
     out["cpu"] = time.process_time() - start_cpu
@@ -200,7 +202,8 @@ def part_psb(sr, args):
         read_s = time.perf_counter() - start
         labels = read_seg(seg)
         for scheme in ("explicit", "semi_implicit"):
-            r = best([run(sr, V, F, labels, scheme=scheme, max_steps=args.psb_cap) for _ in range(args.repeats)], key="cpu")
+            r = best([run(sr, V, F, labels, scheme=scheme, max_steps=args.psb_cap, measure_bare_product=False)
+                      for _ in range(args.repeats)], key="cpu")
             r.update(id=mid, vertices=len(V), scheme=scheme, segments=len(np.unique(labels)), read=read_s)
             rows.append(r)
             s = r["seconds"]
@@ -208,7 +211,7 @@ def part_psb(sr, args):
             print(f"  {mid:>4} {len(V):>6} v {r['segments']:>2} seg {scheme:>13}: cpu {r['cpu']:.3f} s, wall {r['wall']:.3f} s (total "
                   f"{s['total']:.3f}: precompute {s['precompute']:.3f}, steps {s['steps']:.3f}, reinitialise "
                   f"{s['reinitialise']:.3f}, periods {s['periods']:.3f}, output {s['output']:.3f}); {r['steps']} steps,"
-                  f" {end}, band {r['max_band']}, {ms(r['step'])} ms/step, ratio {r['ratio']:.1f}; read {read_s:.2f} s")
+                  f" {end}, band {r['max_band']}, {ms(r['step'])} ms/step; read {read_s:.2f} s")
     print("  target: < 0.5 s (paper: 15-30 s)")
     return rows
 
