@@ -16,6 +16,16 @@ namespace {
 // margin) get their lumped mass scaled to bring it back.
 constexpr double kMassScaling = 1.8;
 
+// Gradients of the three hat functions of face f (constant on it), and its area.
+double hat_gradients(const Vertices& V, const Faces& F, int f, Vec3 basis[3]) {
+  const Vec3 p[3] = {V.row(F(f, 0)), V.row(F(f, 1)), V.row(F(f, 2))};
+  const Vec3 normal = (p[1] - p[0]).cross(p[2] - p[0]);
+  const double area = 0.5 * normal.norm();
+  const Vec3 unit = normal / (2 * area);
+  for (int c = 0; c < 3; ++c) basis[c] = unit.cross(p[(c + 2) % 3] - p[(c + 1) % 3]) / (2 * area);
+  return area;
+}
+
 }  // namespace
 
 LevelSetFlow::LevelSetFlow(const Vertices& V, const Faces& F, const DifferentialOperators& ops, const Vector& g,
@@ -309,21 +319,20 @@ void LevelSetFlow::build_band(Band& band, const std::vector<int>& seeds) {
           faces.push_back(f);
         }
     const auto points = static_cast<Eigen::Index>(faces.size());
+    band.face_ids = faces;
     band.face_corners.resize(faces.size());
-    band.face_basis.resize(9 * faces.size());
+    band.face_stiffness.resize(6 * faces.size());
     band.face_area.resize(points);
     band.flux_g.resize(points);
     for (Eigen::Index k = 0; k < points; ++k) {
       const int f = faces[k];
-      const Vec3 p[3] = {V_.row(F_(f, 0)), V_.row(F_(f, 1)), V_.row(F_(f, 2))};
-      const Vec3 normal = (p[1] - p[0]).cross(p[2] - p[0]);
-      const double area = 0.5 * normal.norm();
-      const Vec3 unit = normal / (2 * area);
-      band.face_area(k) = area;
+      Vec3 basis[3];
+      band.face_area(k) = hat_gradients(V_, F_, f, basis);
+      double* stiffness = &band.face_stiffness[6 * k];
+      for (int a = 0, n = 0; a < 3; ++a)
+        for (int b = a; b < 3; ++b) stiffness[n++] = band.face_area(k) * basis[a].dot(basis[b]);
       band.flux_g(k) = 0;
       for (int c = 0; c < 3; ++c) {
-        const Vec3 basis = unit.cross(p[(c + 2) % 3] - p[(c + 1) % 3]) / (2 * area);  // grad of the hat function
-        for (int x = 0; x < 3; ++x) band.face_basis[9 * k + 3 * c + x] = basis(x);
         band.flux_g(k) += g_(F_(f, c)) / 3;
         band.face_corners[k][c] = local_index_[F_(f, c)];
         if (band.face_corners[k][c] < 0) throw std::logic_error("a face of the narrow band reaches outside it");
@@ -354,15 +363,18 @@ void LevelSetFlow::assemble_weak_operators(const Band& band, SparseMatrix& flux,
   std::vector<Eigen::Triplet<double>> flux_entries, divergence_entries;
   std::vector<int> row_of(band.vertices.size(), -1);
   for (size_t r = 0; r < band.evolved.size(); ++r) row_of[band.evolved[r]] = static_cast<int>(r);
-  for (int k = 0; k < band.active_faces; ++k)
+  for (int k = 0; k < band.active_faces; ++k) {
+    Vec3 basis[3];
+    hat_gradients(V_, F_, band.face_ids[k], basis);
     for (int c = 0; c < 3; ++c) {
       const int j = band.face_corners[k][c];
       for (int x = 0; x < 3; ++x) {
-        const double value = band.face_basis[9 * k + 3 * c + x];
+        const double value = basis[c](x);
         flux_entries.emplace_back(3 * k + x, j, value);
         if (row_of[j] >= 0) divergence_entries.emplace_back(row_of[j], 3 * k + x, -band.face_area(k) * value * band.inverse_mass(j));
       }
     }
+  }
   flux.resize(3 * band.active_faces, static_cast<Eigen::Index>(band.vertices.size()));
   flux.setFromTriplets(flux_entries.begin(), flux_entries.end());
   divergence.resize(static_cast<Eigen::Index>(band.evolved.size()), 3 * band.active_faces);
@@ -455,12 +467,14 @@ void LevelSetFlow::share_interfaces() {
       const auto& c = band.face_corners[k];
       band.active_faces += evolved[c[0]] || evolved[c[1]] || evolved[c[2]];
     }
+    const auto ids = band.face_ids;
     const auto corners = band.face_corners;
-    const auto basis = band.face_basis;
+    const auto stiffness = band.face_stiffness;
     const Vector area = band.face_area, g = band.flux_g;
     for (int k = 0; k < faces; ++k) {
+      band.face_ids[k] = ids[order[k]];
       band.face_corners[k] = corners[order[k]];
-      std::copy_n(&basis[9 * order[k]], 9, &band.face_basis[9 * k]);
+      std::copy_n(&stiffness[6 * order[k]], 6, &band.face_stiffness[6 * k]);
       band.face_area(k) = area(order[k]);
       band.flux_g(k) = g(order[k]);
     }
@@ -502,9 +516,11 @@ void LevelSetFlow::vertex_norms(const Band& band, const Vector& face_q, Vector& 
   norm = accumulator.head(band.updated_rows).cwiseProduct(band.inverse_lumped);
 }
 
-// Eq. 4 of the explicit weak scheme in place, fused over the faces: one pass for the face gradients, whole-array
-// passes for Q and the weights (a square root and a division per face vectorise that way), one pass scattering the
-// flux divergence and the |grad phi| means to the corners, one over the evolved rows.
+// Eq. 4 of the explicit weak scheme in place, over the faces. With K_f = A_f (grad B_i . grad B_j) the face's P1
+// stiffness, corner i's share of the weak divergence is w_f (K_f phi)_i and |grad phi_f|^2 = phi . K_f phi / A_f, so
+// one pass gives K_f phi and |grad phi_f|^2, whole-array passes give Q_f and w_f = g_f / Q_f (a square root and a
+// division per face vectorise that way), one pass scatters w_f K_f phi and the |grad phi| means to the corners, one
+// updates the evolved rows.
 void LevelSetFlow::explicit_weak_step(Band& band) {
   Band::Work& w = band.work;
   const int faces = band.active_faces;
@@ -513,28 +529,26 @@ void LevelSetFlow::explicit_weak_step(Band& band) {
   w.face_q.resize(faces);
   for (int k = 0; k < faces; ++k) {
     const auto& c = band.face_corners[k];
-    const double* b = &band.face_basis[9 * k];
+    const double* K = &band.face_stiffness[6 * k];
     const double p0 = phi[c[0]], p1 = phi[c[1]], p2 = phi[c[2]];
-    const double gx = b[0] * p0 + b[3] * p1 + b[6] * p2;
-    const double gy = b[1] * p0 + b[4] * p1 + b[7] * p2;
-    const double gz = b[2] * p0 + b[5] * p1 + b[8] * p2;
-    w.grad(3 * k) = gx;
-    w.grad(3 * k + 1) = gy;
-    w.grad(3 * k + 2) = gz;
-    w.face_q(k) = gx * gx + gy * gy + gz * gz;
+    const double s0 = K[0] * p0 + K[1] * p1 + K[2] * p2;
+    const double s1 = K[1] * p0 + K[3] * p1 + K[4] * p2;
+    const double s2 = K[2] * p0 + K[4] * p1 + K[5] * p2;
+    w.grad(3 * k) = s0;
+    w.grad(3 * k + 1) = s1;
+    w.grad(3 * k + 2) = s2;
+    w.face_q(k) = p0 * s0 + p1 * s1 + p2 * s2;
   }
-  w.face_q = (w.face_q.array() + options_.epsilon * options_.epsilon).sqrt();
-  w.point_weight = band.face_area.head(faces).cwiseProduct(band.flux_g.head(faces)).cwiseQuotient(w.face_q);
+  w.face_q = (w.face_q.array() / band.face_area.head(faces).array() + options_.epsilon * options_.epsilon).sqrt();
+  w.point_weight = band.flux_g.head(faces).cwiseQuotient(w.face_q);
   const auto size = static_cast<Eigen::Index>(band.vertices.size());
   w.div.setZero(size);
   w.norm.setZero(size);
   for (int k = 0; k < faces; ++k) {
     const auto& c = band.face_corners[k];
-    const double* b = &band.face_basis[9 * k];
-    const double gx = w.grad(3 * k), gy = w.grad(3 * k + 1), gz = w.grad(3 * k + 2);
     const double weight = w.point_weight(k), q = band.face_area(k) / 3 * w.face_q(k);
     for (int j = 0; j < 3; ++j) {
-      w.div(c[j]) += weight * (b[3 * j] * gx + b[3 * j + 1] * gy + b[3 * j + 2] * gz);
+      w.div(c[j]) += weight * w.grad(3 * k + j);
       w.norm(c[j]) += q;
     }
   }

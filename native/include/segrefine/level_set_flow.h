@@ -128,10 +128,11 @@ class LevelSetFlow {
     // Paper: G = the paper's W_grad rows (|grad phi| at the updated rows and the flux points), divergence = W_div
     // of Eq. 10, flux_g = g at the flux points, all in local indices.
     SparseMatrix G, divergence;
-    // Weak: the P1 faces around the updated rows (flux points), as corners (local indices), the gradients of the
-    // corners' hat functions (9 per face), area and mean g; the faces around evolved rows come first.
+    // Weak: the P1 faces around the updated rows (flux points): mesh face, corners (local indices), P1 stiffness
+    // A_f grad B_i . grad B_j (6 per face: 00 01 02 11 12 22), area and mean g; faces around evolved rows first.
+    std::vector<int> face_ids;
     std::vector<std::array<int, 3>> face_corners;
-    std::vector<double> face_basis;
+    std::vector<double> face_stiffness;
     Vector face_area, flux_g;
     Vector inverse_lumped, inverse_mass;  // per updated row: 1 / lumped area, 1 / (mass-scaled) lumped area
     // Semi-implicit weak: the face gradients and -M^-1 P^T diag(area) as matrices.
