@@ -383,9 +383,13 @@ void LevelSetFlow::assemble_weak_operators(const Band& band, SparseMatrix& flux,
 
 void LevelSetFlow::index_bands() {
   band_vertices_.clear();
-  for (const auto& band : bands_) band_vertices_.insert(band_vertices_.end(), band.vertices.begin(), band.vertices.end());
+  for (const auto& band : bands_)
+    for (int v : band.vertices)
+      if (local_index_[v] < 0) {  // marked once, sorted once: half the entries of sorting all
+        local_index_[v] = 0;
+        band_vertices_.push_back(v);
+      }
   std::sort(band_vertices_.begin(), band_vertices_.end());
-  band_vertices_.erase(std::unique(band_vertices_.begin(), band_vertices_.end()), band_vertices_.end());
   for (size_t i = 0; i < band_vertices_.size(); ++i) local_index_[band_vertices_[i]] = static_cast<int>(i);
   entry_offset_.assign(band_vertices_.size() + 1, 0);
   for (const auto& band : bands_)
@@ -446,7 +450,7 @@ void LevelSetFlow::share_interfaces() {
     }
   }
   // Evolved rows, and the faces around them first so that the step reads a prefix of the face arrays.
-  std::vector<char> evolved;
+  std::vector<char> evolved, active;
   std::vector<int> order;
   for (auto& band : bands_) {
     evolved.assign(band.vertices.size(), 0);
@@ -456,17 +460,19 @@ void LevelSetFlow::share_interfaces() {
     for (int i = 0; i < band.updated_rows; ++i)
       if (evolved[i]) band.evolved.push_back(i);
     const auto faces = static_cast<int>(band.face_corners.size());
-    order.clear();
-    for (int pass = 0; pass < 2; ++pass)
-      for (int k = 0; k < faces; ++k) {
-        const auto& c = band.face_corners[k];
-        if ((evolved[c[0]] || evolved[c[1]] || evolved[c[2]]) == (pass == 0)) order.push_back(k);
-      }
+    active.resize(faces);
     band.active_faces = 0;
     for (int k = 0; k < faces; ++k) {
       const auto& c = band.face_corners[k];
-      band.active_faces += evolved[c[0]] || evolved[c[1]] || evolved[c[2]];
+      active[k] = evolved[c[0]] || evolved[c[1]] || evolved[c[2]];
+      band.active_faces += active[k];
     }
+    // Usually the faces are in order already (the band and its neighbours' bands did not change).
+    if (std::is_partitioned(active.begin(), active.end(), [](char a) { return a != 0; })) continue;
+    order.clear();
+    for (int pass = 0; pass < 2; ++pass)
+      for (int k = 0; k < faces; ++k)
+        if ((active[k] != 0) == (pass == 0)) order.push_back(k);
     const auto ids = band.face_ids;
     const auto corners = band.face_corners;
     const auto stiffness = band.face_stiffness;
