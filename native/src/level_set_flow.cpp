@@ -545,7 +545,9 @@ void LevelSetFlow::explicit_weak_step(Band& band) {
     w.grad(3 * k + 2) = s2;
     w.face_q(k) = p0 * s0 + p1 * s1 + p2 * s2;
   }
-  w.face_q = (w.face_q.array() / band.face_area.head(faces).array() + options_.epsilon * options_.epsilon).sqrt();
+  // phi . K_f phi cancels where phi is nearly constant on the face (K_f's rows sum to zero): its rounding error,
+  // about 1e-16 (phi / h)^2, can make it slightly negative; in single precision it exceeded epsilon^2 (NaNs).
+  w.face_q = ((w.face_q.array() / band.face_area.head(faces).array()).max(0.0) + options_.epsilon * options_.epsilon).sqrt();
   w.point_weight = band.flux_g.head(faces).cwiseQuotient(w.face_q);
   const auto size = static_cast<Eigen::Index>(band.vertices.size());
   w.div.setZero(size);
