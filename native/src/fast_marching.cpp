@@ -18,6 +18,8 @@ constexpr double kAcuteMargin = 1e-9;
 
 using Vec2 = Eigen::Vector2d;
 
+double squared_length(const Vertices& V, int a, int b) { return (V.row(a) - V.row(b)).squaredNorm(); }
+
 double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 // Whether the angle between the edges of squared lengths ac2 and bc2 is acute, beyond doubt, by the law of cosines:
@@ -91,6 +93,7 @@ class VertexHeap {
   VertexHeap(std::vector<Entry>& entries, std::vector<int>& slot) : entries_(entries), slot_(slot) {}
 
   bool empty() const { return entries_.empty(); }
+  int top() const { return entries_.front().second; }
 
   void insert(int v, double d) {
     entries_.emplace_back(d, v);
@@ -144,6 +147,23 @@ class VertexHeap {
   std::vector<int>& slot_;
 };
 
+// Vertex v's entries of the fan table (FastMarchingWorkspace::fan), in the order of t.vertex_faces[v]. Built on v's
+// first acceptance, so a narrow-band march touches the table only where it goes.
+void build_fan(const Vertices& V, const Faces& F, const MeshTopology& t, int v, FanFace* fan) {
+  for (int i = t.vertex_faces.offsets[v]; i < t.vertex_faces.offsets[v + 1]; ++i) {
+    const int f = t.vertex_faces.indices[i];
+    const int j = F(f, 0) == v ? 0 : F(f, 1) == v ? 1 : 2;
+    const int o0 = F(f, j == 0 ? 1 : 0), o1 = F(f, j == 2 ? 1 : 2);  // in face order
+    const double e01 = squared_length(V, o0, o1);
+    int across = face_across(t, t.face_edges(f, (j + 1) % 3), f);  // edge (j + 1) % 3 joins o0 and o1
+    if (across >= 0) {
+      const int c = third_vertex(F, across, o0, o1);
+      if (clearly_acute(squared_length(V, o0, c), squared_length(V, o1, c), e01)) across = -1;
+    }
+    fan[i] = {squared_length(V, v, o0), squared_length(V, v, o1), e01, o0, o1, across};
+  }
+}
+
 struct Marcher {
   const Vertices& V;
   const Faces& F;
@@ -153,9 +173,11 @@ struct Marcher {
   Vector& distance;
   std::vector<int>& touched;
   std::vector<char>& state;
+  FanFace* fan;
+  std::vector<char>& fan_built;
   VertexHeap heap;
 
-  double squared_length(int a, int b) const { return (V.row(a) - V.row(b)).squaredNorm(); }
+  double squared_length(int a, int b) const { return segrefine::squared_length(V, a, b); }
   double length(int a, int b) const { return (V.row(a) - V.row(b)).norm(); }
   bool known(int v) const { return state[v] == kAccepted; }
   // Whether the march may still lower v's distance.
@@ -177,7 +199,7 @@ struct Marcher {
   }
 
   // Best distance at the third corner c of face f, whose corner a is known (b may be); ac2, bc2, ab2 are the squared
-  // lengths of its edges (the caller has them: they are shared by the updates of the corners of a face).
+  // lengths of its edges (from the fan table, or computed for the rare update across an edge).
   double face_update(int f, int a, int b, double ac2, double bc2, double ab2) const {
     const double da = distance[a], ac = std::sqrt(ac2);  // bit for bit length(a, c)
     const bool b_known = known(b);
@@ -237,32 +259,32 @@ struct Marcher {
   // Updates through the faces around v, just accepted.
   void accept(int v) {
     state[v] = kAccepted;
-    for (int f : t.vertex_faces[v]) {
-      const int j = F(f, 0) == v ? 0 : F(f, 1) == v ? 1 : 2;
-      const int o0 = F(f, j == 0 ? 1 : 0), o1 = F(f, j == 2 ? 1 : 2);  // in face order
-      const bool open0 = open(o0), open1 = open(o1);
+    if (!fan_built[v]) {
+      build_fan(V, F, t, v, fan);
+      fan_built[v] = 1;
+    }
+    const int begin = t.vertex_faces.offsets[v], end = t.vertex_faces.offsets[v + 1];
+    for (int i = begin; i < end; ++i) {
+      const FanFace& face = fan[i];
+      const bool open0 = open(face.o0), open1 = open(face.o1);
       if (open0 || open1) {
-        const double v0 = squared_length(v, o0), v1 = squared_length(v, o1), e01 = squared_length(o0, o1);
-        if (open0) offer(o0, face_update(f, v, o1, v0, e01, v1));
-        if (open1) offer(o1, face_update(f, v, o0, v1, e01, v0));
+        const int f = t.vertex_faces.indices[i];
+        if (open0) offer(face.o0, face_update(f, v, face.o1, face.v0, face.e01, face.v1));
+        if (open1) offer(face.o1, face_update(f, v, face.o0, face.v1, face.e01, face.v0));
       }
-      update_across(f, t.face_edges(f, (j + 1) % 3), o0, o1);
+      if (face.across >= 0) update_across(face.across, face.o0, face.o1, face.e01);
     }
   }
 
-  // v, just accepted in face f, may be the vertex that splits the triangle across f's edge e = (o0, o1), when that
-  // triangle is obtuse at its third corner: its update then depends on v without v being one of its corners. (If it
-  // is acute there, its update gives nothing its corners' acceptance did not.)
-  void update_across(int f, int e, int o0, int o1) {
+  // v, just accepted, may be the vertex that splits the triangle `across` the edge (o0, o1) of one of its faces,
+  // when that triangle is obtuse at its third corner: its update then depends on v without v being one of its
+  // corners. (If it is acute there, its update gives nothing its corners' acceptance did not.)
+  void update_across(int across, int o0, int o1, double e01) {
     if (!(known(o0) || known(o1))) return;
-    const int across = face_across(t, e, f);
-    if (across < 0) return;
     const int c = third_vertex(F, across, o0, o1);
     if (!open(c)) return;
     const int a = known(o0) ? o0 : o1, b = a == o0 ? o1 : o0;
-    const double ac2 = squared_length(a, c), bc2 = squared_length(b, c), ab2 = squared_length(a, b);
-    if (clearly_acute(ac2, bc2, ab2)) return;
-    offer(c, face_update(across, a, b, ac2, bc2, ab2));
+    offer(c, face_update(across, a, b, squared_length(a, c), squared_length(b, c), e01));
   }
 
   void run(const std::vector<std::pair<int, double>>& seeds) {
@@ -274,7 +296,12 @@ struct Marcher {
       push(v, d);
       state[v] = kFixedSeed;
     }
-    while (!heap.empty()) accept(heap.pop().second);
+    while (!heap.empty()) {
+      const int v = heap.pop().second;
+      // The next vertex out is most often the heap's top now: start loading its faces while v is processed.
+      if (!heap.empty()) __builtin_prefetch(&fan[t.vertex_faces.offsets[heap.top()]]);
+      accept(v);
+    }
   }
 };
 
@@ -297,10 +324,19 @@ void fast_marching(const Vertices& V, const Faces& F, const MeshTopology& t,
     workspace.state.assign(t.num_vertices, kFar);
     workspace.heap_slot.resize(t.num_vertices);
   }
+  if (workspace.fan_V != &V || workspace.fan_F != &F || workspace.fan_t != &t) {
+    // Left uninitialised: the pages of vertices the marches never reach are never touched.
+    workspace.fan.reset(new FanFace[t.vertex_faces.indices.size()]);
+    workspace.fan_built.assign(t.num_vertices, 0);
+    workspace.fan_V = &V;
+    workspace.fan_F = &F;
+    workspace.fan_t = &t;
+  }
   touched.clear();
   workspace.heap.clear();
   VertexHeap heap(workspace.heap, workspace.heap_slot);
-  Marcher marcher{V, F, t, active, max_distance, distance, touched, workspace.state, heap};
+  Marcher marcher{V, F, t, active, max_distance, distance, touched, workspace.state, workspace.fan.get(),
+                  workspace.fan_built, heap};
   marcher.run(seeds);
   for (int v : touched) workspace.state[v] = kFar;
 }

@@ -122,6 +122,29 @@ TEST(FastMarching, MaxDistanceLimitsTheTouchedSet) {
   }
 }
 
+// The workspace's table of faces follows the mesh it is called with: alternating between two meshes of the same
+// size (same faces, moved vertices) gives each its own distances.
+TEST(FastMarching, WorkspaceFollowsTheMesh) {
+  const int n = 30;
+  auto jittered = test_meshes::grid(n, n);
+  test_meshes::jitter_grid(jittered, n, n, 0.3, 9);
+  const test_meshes::Mesh meshes[2] = {test_meshes::grid(n, n), jittered};
+  const MeshTopology topologies[2] = {build_topology(meshes[0].V, meshes[0].F),
+                                      build_topology(meshes[1].V, meshes[1].F)};
+  const int s = center_vertex(n);
+  Vector d = Vector::Constant(topologies[0].num_vertices, INFINITY);
+  std::vector<int> touched;
+  FastMarchingWorkspace workspace;
+  for (int i : {0, 1, 0}) {
+    const auto& [V, F] = meshes[i];
+    fast_marching(V, F, topologies[i], {{s, 0.0}}, INFINITY, nullptr, d, touched, workspace);
+    const Vector expected = fast_marching(V, F, topologies[i], {{s, 0.0}});
+    for (int v = 0; v < topologies[i].num_vertices; ++v)
+      EXPECT_EQ(d[v], expected[v]) << "mesh " << i << " vertex " << v;
+    for (int v : touched) d[v] = INFINITY;
+  }
+}
+
 TEST(FastMarching, InactiveVerticesBlockTheMarch) {
   const int n = 20;
   const auto mesh = test_meshes::grid(n, n);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cmath>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -10,13 +11,30 @@
 
 namespace segrefine {
 
+// One face f around a vertex v, as the march reads it when v is accepted (in the order of t.vertex_faces[v]).
+struct FanFace {
+  double v0, v1, e01;  // squared lengths |v o0|^2, |v o1|^2, |o0 o1|^2
+  int o0, o1;          // the other corners of f, in face order
+  int across;          // the face across the edge o0 o1 if it may be obtuse at its corner there, else -1
+};
+
 // Scratch memory reused across calls so that a narrow-band march costs O(band log band), not O(#V). Sized on first
-// use; every call leaves it in its initial state (only the entries it touched are reset).
+// use; every call leaves it in its initial state (only the entries it touched are reset). It also keeps a table of
+// the faces around each vertex with their squared edge lengths (40 bytes a face corner), each vertex's entries
+// filled when a march first accepts it, and reset when V, F or t is another object: a mesh edited in place needs
+// a fresh workspace.
 struct FastMarchingWorkspace {
   std::vector<char> state;                    // #V per-vertex marching state (far / fixed seed / tentative / accepted)
   std::vector<std::pair<double, int>> heap;   // (tentative distance, vertex), a binary min-heap, one entry a vertex
   std::vector<int> heap_slot;                 // #V, position in heap of each vertex in it (stale elsewhere)
   std::vector<std::pair<int, double>> seeds;  // distance_to_zero_set's seeds, unsorted (the march keeps the smallest)
+  // One entry per entry of t.vertex_faces: the march reads a vertex's faces from one run of memory instead of
+  // gathering F, V, face_edges and edge_faces rows from all over the mesh.
+  std::unique_ptr<FanFace[]> fan;
+  std::vector<char> fan_built;  // #V: the vertex's entries of fan are filled
+  const Vertices* fan_V = nullptr;  // the mesh the table was built from
+  const Faces* fan_F = nullptr;
+  const MeshTopology* fan_t = nullptr;
 };
 
 // Distances from seed vertices by fast marching.
@@ -41,7 +59,8 @@ Vector fast_marching(const Vertices& V, const Faces& F, const MeshTopology& t,
                      const std::vector<std::pair<int, double>>& seeds, double max_distance = INFINITY,
                      const std::vector<char>* active = nullptr);
 
-// Narrow-band form of fast_marching, with no O(#V) work per call.
+// Narrow-band form of fast_marching, with no O(#V) work per call after the first with a mesh (which sizes the
+// workspace, O(#V) without touching the fan table's pages).
 //   distance   #V, +INFINITY on entry at every vertex the march may reach (e.g. a vector reused after resetting the
 //              previous call's touched entries); on return holds the distances of the touched vertices
 //   touched    on return, the vertices given a finite distance, in the order they were accepted (cleared first)
