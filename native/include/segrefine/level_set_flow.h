@@ -59,7 +59,7 @@ struct FlowOptions {
   // No phase gives up its last vertex: segments shrink to a vertex but never vanish.
   bool keep_segments = false;
   // Explicit weak scheme: where only phases a < b meet, phi_b = -phi_a after every projection, so phase a's step
-  // gives phase b's too and b skips those rows (the same result; about half the work of a step). false evolves
+  // gives phase b's too and b skips those rows (the same result; up to half the work of a step). false evolves
   // every phase everywhere (to compare).
   bool evolve_interfaces_once = true;
   double epsilon = 1e-3;  // |grad U| is regularised as sqrt(|grad U|^2 + epsilon^2) (DESIGN.md note 5)
@@ -83,8 +83,9 @@ class LevelSetFlow {
 
   // ---- methods
   // Resets phi to signed distances, seeded exactly from the zero crossings (DESIGN.md note 7), so the curves do not
-  // move; where only the bands of phases a < b reach, phi_b = -phi_a (one march for both). A phase's band is rebuilt around its current boundary when that front has moved two rings or more since
-  // it was built; otherwise it is kept with its operators.
+  // move; where only the bands of phases a < b reach, phi_b = -phi_a (one march for both). A phase's band is
+  // rebuilt around its current boundary when that front has moved two rings or more since it was built; otherwise
+  // it is kept with its operators.
   void reinitialise();
   // One time step of every phase, then the projection.
   void step();
@@ -115,7 +116,9 @@ class LevelSetFlow {
   int solver_retries() const { return solver_retries_; }
   double mean_edge_length() const { return mean_edge_; }
   // CPU seconds for one bare pass of the band operators (the flux then the divergence, one sparse product each per
-  // phase, into the step's own buffers), the yardstick a step's cost is compared with; mean of `repeats` passes.
+  // phase over the rows and faces a step evolves, into the step's own buffers), the yardstick a step's cost is
+  // compared with; mean of `repeats` passes after an untimed one. The explicit weak step keeps no matrices: they
+  // are assembled here, outside the timing.
   double bare_product_seconds(int repeats) const;
 
  private:
@@ -156,7 +159,6 @@ class LevelSetFlow {
   };
 
   void build_band(Band& band, const std::vector<int>& seeds);
-  void signed_distance(Band& band, const std::vector<int>& crossing_faces, const Vector* previous_phi);
   void share_interfaces();
   void evolve(Band& band);
   void explicit_weak_step(Band& band);
