@@ -108,11 +108,8 @@ Vector LevelSetFlow::p1_row_bounds() const {
   const int n = ops_.topology.num_vertices;
   Vector row_sum = Vector::Zero(n), lumped = Vector::Zero(n);
   for (Eigen::Index f = 0; f < F_.rows(); ++f) {
-    const Vec3 p[3] = {V_.row(F_(f, 0)), V_.row(F_(f, 1)), V_.row(F_(f, 2))};
-    const Vec3 normal = (p[1] - p[0]).cross(p[2] - p[0]);
-    const double area = 0.5 * normal.norm();
     Vec3 basis[3];
-    for (int c = 0; c < 3; ++c) basis[c] = (normal / (2 * area)).cross(p[(c + 2) % 3] - p[(c + 1) % 3]) / (2 * area);
+    const double area = hat_gradients(V_, F_, static_cast<int>(f), basis);
     for (int a = 0; a < 3; ++a) {
       lumped(F_(f, a)) += area / 3;
       for (int b = 0; b < 3; ++b) row_sum(F_(f, a)) += area * std::abs(basis[a].dot(basis[b]));
@@ -557,7 +554,7 @@ void LevelSetFlow::explicit_weak_step(Band& band) {
     const double weight = w.point_weight(k), q = band.face_area(k) / 3 * w.face_q(k);
     for (int j = 0; j < 3; ++j) {
       w.div(c[j]) += weight * w.grad(3 * k + j);
-      w.norm(c[j]) += q;
+      w.norm(c[j]) += q;  // vertex_norms' mean, fused into this pass
     }
   }
   for (int i : band.evolved)
