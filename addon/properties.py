@@ -44,7 +44,7 @@ class SegrefineSettings(bpy.types.PropertyGroup):
                                  description="Steps between reinitialisations of the distance functions",
                                  default=_defaults["reinit_interval"], min=1, max=10000, soft_max=100)
     max_steps: IntProperty(name="Max Steps",
-                           description="Hard cap on the number of flow steps; 0 = automatic (550 explicit, 1000 "
+                           description="Hard cap on the number of flow steps; 0 = automatic (5000 explicit, 2000 "
                                        "semi-implicit)",
                            default=_defaults["max_steps"], min=0, max=1000000, soft_max=10000)
     gamma: FloatProperty(name="Gamma", description="Concavity sensitivity (Eq. 5); 0 = automatic, scale-free",

@@ -38,7 +38,7 @@ def category(model):
     return CATEGORIES[block - 1 if block > 13 else block]
 
 
-INPUTS = AUTOMATIC + ["human0_displaced"]
+INPUTS = AUTOMATIC + ["human0_displaced", "human0_displaced_other", "human0"]
 METRICS = ["CD", "RI", "HD", "GCEf", "LCEf"]
 
 
@@ -52,15 +52,19 @@ def edges_and_faces(F):
     return e[:-1][same], np.column_stack([f[:-1][same], f[1:][same]])
 
 
-def displace(pairs, labels, rng):
-    """At every boundary the segment with the smaller label grows into its neighbour: 2 rings everywhere, rings 3
-    and 4 only into a random half of the faces, so the boundary is displaced by 2-4 rings and jagged."""
+def displace(pairs, labels, rng, other_side=False):
+    """At every boundary the segment with the smaller label (the larger one with other_side) grows into its
+    neighbour: 2 rings everywhere, rings 3 and 4 only into a random half of the faces, so the boundary is displaced
+    by 2-4 rings and jagged."""
     out = labels.copy()
     patch = rng.random(len(labels)) < 0.5
     for ring in range(4):
         a, b = out[pairs[:, 0]], out[pairs[:, 1]]
-        grow_into = np.concatenate([pairs[:, 1][a < b], pairs[:, 0][b < a]])
-        winner = np.concatenate([a[a < b], b[b < a]])
+        sign = -1 if other_side else 1
+        first = sign * a < sign * b
+        second = sign * b < sign * a
+        grow_into = np.concatenate([pairs[:, 1][first], pairs[:, 0][second]])
+        winner = np.concatenate([a[first], b[second]])
         keep = np.ones(len(grow_into), bool) if ring < 2 else patch[grow_into]
         out[grow_into[keep]] = winner[keep]
     return out
@@ -121,6 +125,8 @@ def evaluate_model(native, psb, model, max_steps, scheme_model, engine_options):
     trees = [cut_tree(V, edges, pairs, t) for t in truths]
     labels = {name: np.loadtxt(psb / "seg" / name / f"{model}.seg", dtype=np.int32) for name in AUTOMATIC}
     labels["human0_displaced"] = displace(pairs, truths[0], np.random.default_rng(model))
+    labels["human0_displaced_other"] = displace(pairs, truths[0], np.random.default_rng(model), other_side=True)
+    labels["human0"] = truths[0]
     runs = [(name, "explicit", {}) for name in INPUTS]
     if scheme_model:
         runs.append(("CGAL_SDF_k5_l0.26", "explicit keep_segments", {"keep_segments": True}))

@@ -69,7 +69,7 @@ py::dict report_to_dict(const RefineReport& r) {
   d["converged"] = r.converged;
   d["reason"] = r.reason;
   d["seconds"] = py::dict(py::arg("precompute") = r.seconds_precompute, py::arg("flow") = r.seconds_flow,
-                          py::arg("output") = r.seconds_output, py::arg("steps") = r.seconds_steps,
+                          py::arg("output") = r.seconds_output, py::arg("search") = r.seconds_search, py::arg("steps") = r.seconds_steps,
                           py::arg("reinitialise") = r.seconds_reinitialise, py::arg("periods") = r.seconds_periods,
                           py::arg("bare_product") = r.seconds_bare_product,
                           py::arg("total") = r.seconds_precompute + r.seconds_flow + r.seconds_output);
@@ -86,6 +86,8 @@ py::dict report_to_dict(const RefineReport& r) {
   d["mean_edge_length"] = r.mean_edge_length;
   d["curve_count"] = r.curve_count;
   d["curve_length"] = r.curve_length;
+  d["search"] = py::dict(py::arg("tubes") = r.search_tubes, py::arg("faces_changed") = r.search_faces_changed,
+                         py::arg("sweeps") = r.search_sweeps);
   d["energy_before"] = r.energy_before;
   d["energy_after"] = r.energy_after;
   d["energy_history"] = r.energy_history;
@@ -117,8 +119,8 @@ void bind_refine(py::module_& m) {
       [](const py::array& V, const py::array& F, const py::array& face_labels, const std::string& criterion,
          const std::string& scheme, const std::string& divergence, int band_rings, int reinit_interval, int max_steps, double gamma, double balloon,
          double time_step, double explicit_stability, double convergence_tolerance, bool single_level_set,
-         bool keep_segments, bool evolve_interfaces_once, bool measure_bare_product,
-         const py::object& vertex_colours, const py::object& corner_colours, const std::string& colour_measure,
+         bool keep_segments, bool evolve_interfaces_once, bool measure_bare_product, double search_width,
+         double fidelity, const py::object& vertex_colours, const py::object& corner_colours, const std::string& colour_measure,
          const py::object& indicator, const py::object& progress) {
         const Vertices v = to_vertices(V);
         const Faces f = to_faces(F);
@@ -177,6 +179,8 @@ void bind_refine(py::module_& m) {
         options.flow.keep_segments = keep_segments;
         options.flow.evolve_interfaces_once = evolve_interfaces_once;
         options.measure_bare_product = measure_bare_product;
+        options.search.width = search_width;
+        options.search.fidelity = fidelity;
         if (!progress.is_none()) {
           options.progress = [progress](double fraction, const ZeroLevelSet& curves) {
             py::gil_scoped_acquire acquire;
@@ -202,6 +206,7 @@ void bind_refine(py::module_& m) {
       py::arg("max_steps") = -1, py::arg("gamma") = 0.0, py::arg("balloon") = 0.0, py::arg("time_step") = 0.0,
       py::arg("explicit_stability") = FlowOptions().explicit_stability, py::arg("convergence_tolerance") = 0.02, py::arg("single_level_set") = false, py::arg("keep_segments") = false,
       py::arg("evolve_interfaces_once") = true, py::arg("measure_bare_product") = false,
+      py::arg("search_width") = SearchOptions().width, py::arg("fidelity") = SearchOptions().fidelity,
       py::arg("vertex_colours") = py::none(), py::arg("corner_colours") = py::none(), py::arg("colour_measure") = "hue",
       py::arg("indicator") = py::none(),
       py::arg("progress") = py::none(),
@@ -211,9 +216,13 @@ V: float64 (n, 3); F: int32/int64 (m, 3); face_labels: integer (m,), -1 = unlabe
 criterion: 'concavity' (g of Eq. 5), 'colour' (Section 7.1: vertex_colours (n, 3) or corner_colours (m, 3, 3),
 sRGB in [0, 1]; colour_measure 'hue' (the paper's) or 'lab'), 'constriction' (g = 1) or 'custom' (indicator:
 float (n,) in [0, 1]). keep_segments: no segment loses its last vertex (none vanishes).
+search_width: the half-width of the tube around each boundary between labelled segments, as a fraction of
+sqrt(area of the smaller segment); the boundary moves to the best place in its tube on either side, and stays
+inside it. fidelity: the weight of the area between the result and the input, as a fraction of 1 / half-width.
+search_width=0, fidelity=0: the paper's pure flow of Eq. 4.
 scheme: 'explicit' (default) or 'semi_implicit'. divergence: 'weak' (default, P1 weak form: stable on any mesh) or
 'paper' (Eq. 10's W_div of the quadratic-fit W_grad: unstable on irregular meshes, kept to compare). gamma: Eq. 5 scale, 0 = automatic. balloon: nu of Section 7.1,
-> 0 grows labelled segments. max_steps: the step cap, -1 = automatic (550 explicit steps, 1000 semi-implicit),
+> 0 grows labelled segments. max_steps: the step cap, -1 = automatic (5000 explicit steps, 2000 semi-implicit: a safety net, runs end stationary before it),
 0 = no flow (the labels through level sets and back). time_step: 0 = automatic; explicit_stability: the automatic explicit step as a
 fraction of its stability bound, in (0, 1]. single_level_set: the paper's one-U mode (two-colourable
 segmentations only). evolve_interfaces_once: the explicit weak scheme steps a two-phase interface once, not once

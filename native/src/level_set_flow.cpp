@@ -15,6 +15,11 @@ namespace {
 // Explicit Euler is stable for dt * lambda <= 2; vertices whose Gershgorin bound gives dt * bound above this (10%
 // margin) get their lumped mass scaled to bring it back.
 constexpr double kMassScaling = 1.8;
+// The automatic step is stable at this fraction of the vertices; in the explicit scheme the stiffer ones get their
+// mass scaled (they move slower, the steady state is the same). At the median, half the vertices run at their
+// bound and strongly distorted meshes lose stability where |grad phi| varies across a vertex's faces (J rose 5%
+// in a period).
+constexpr double kStablePercentile = 0.95;
 
 // Gradients of the three hat functions of face f (constant on it), and its area.
 double hat_gradients(const Vertices& V, const Faces& F, int f, Vec3 basis[3]) {
@@ -30,7 +35,7 @@ double hat_gradients(const Vertices& V, const Faces& F, int f, Vec3 basis[3]) {
 
 LevelSetFlow::LevelSetFlow(const Vertices& V, const Faces& F, const DifferentialOperators& ops, const Vector& g,
                            const IntVector& vertex_phases, int num_phases, const FlowOptions& options,
-                           std::vector<char> balloon_phase)
+                           std::vector<char> balloon_phase, FlowConstraints constraints)
     : V_(V),
       F_(F),
       ops_(ops),
@@ -38,6 +43,7 @@ LevelSetFlow::LevelSetFlow(const Vertices& V, const Faces& F, const Differential
       options_(options),
       num_phases_(num_phases),
       balloon_phase_(std::move(balloon_phase)),
+      constraints_(std::move(constraints)),
       vertex_phases_(vertex_phases) {
   const int n = ops.topology.num_vertices;
   if (options.band_rings < 3) throw std::invalid_argument("band_rings must be at least 3");
@@ -50,6 +56,11 @@ LevelSetFlow::LevelSetFlow(const Vertices& V, const Faces& F, const Differential
   if (!(options.epsilon > 0)) throw std::invalid_argument("epsilon must be positive");
   if (g.size() != n) throw std::invalid_argument("indicator g must have one value per vertex");
   if (balloon_phase_.empty()) balloon_phase_.assign(num_phases, 1);
+  if (!constraints_.free_vertices.empty() && static_cast<int>(constraints_.free_vertices.size()) != n)
+    throw std::invalid_argument("free_vertices must have one flag per vertex");
+  if (constraints_.fidelity.size() != 0 &&
+      (constraints_.fidelity.size() != n || constraints_.reference_phases.size() != n))
+    throw std::invalid_argument("the fidelity term needs a rate and a reference phase per vertex");
 
   double max_edge = 0;
   for (Eigen::Index e = 0; e < ops.topology.edges.rows(); ++e) {
@@ -86,10 +97,10 @@ LevelSetFlow::LevelSetFlow(const Vertices& V, const Faces& F, const Differential
 }
 
 double LevelSetFlow::automatic_time_step() const {
-  // Stable step for all but the stiffest 5% of vertices (slivers); those get their lumped mass scaled up in the
-  // explicit scheme (see build_band), which slows them without moving the steady state.
+  // Stable for all but the stiffest 5% of vertices (slivers); in the explicit scheme those get their lumped mass
+  // scaled up (see build_band), which slows them without moving the steady state.
   std::vector<double> bounds(row_bound_.data(), row_bound_.data() + row_bound_.size());
-  const size_t q = static_cast<size_t>(0.95 * (bounds.size() - 1));
+  const size_t q = static_cast<size_t>(kStablePercentile * (bounds.size() - 1));
   std::nth_element(bounds.begin(), bounds.begin() + q, bounds.end());
   const double stable = 2 / bounds[q];
   if (options_.scheme == Scheme::SemiImplicit) return options_.semi_implicit_scale * stable;
@@ -409,14 +420,21 @@ void LevelSetFlow::index_bands() {
 }
 
 void LevelSetFlow::share_interfaces() {
-  if (options_.scheme != Scheme::Explicit || options_.divergence != Divergence::Weak) return;
-  auto nu = [&](int phase) { return balloon_phase_[phase] ? options_.balloon : 0.0; };
-  mirrored_slot_.assign(band_vertices_.size(), 0);
+  // The area terms' normal speed: the balloon nu g (Section 7.1) and the fidelity, which pushes each front back
+  // toward the input's boundary (grows the phase where the input had it, shrinks it elsewhere).
+  const bool fidelity = constraints_.fidelity.size() != 0;
+  auto rate = [&](int phase, int v) {
+    double r = balloon_phase_[phase] ? options_.balloon * g_(v) : 0.0;
+    if (fidelity) r += constraints_.reference_phases(v) == phase ? constraints_.fidelity(v) : -constraints_.fidelity(v);
+    return r;
+  };
   for (auto& band : bands_) {
     band.mirrored.clear();
     band.balloon_rate.resize(band.updated_rows);
-    for (int i = 0; i < band.updated_rows; ++i) band.balloon_rate(i) = nu(band.phase) * g_(band.vertices[i]);
+    for (int i = 0; i < band.updated_rows; ++i) band.balloon_rate(i) = rate(band.phase, band.vertices[i]);
   }
+  if (options_.scheme != Scheme::Explicit || options_.divergence != Divergence::Weak) return;
+  mirrored_slot_.assign(band_vertices_.size(), 0);
   // A row of band b is mirrored from band a < b when a and b are the only bands at its vertex and at all of its
   // neighbours (the faces its step reads), and both evolve it. The projection then leaves phi_b = -phi_a there,
   // and the flow is odd in phi, so a's step is b's step negated. The balloon term is even: the projection of the
@@ -443,15 +461,26 @@ void LevelSetFlow::share_interfaces() {
       if (!shared) continue;
       bands_[b].mirrored.push_back({ib, a, ia});
       mirrored_slot_[slot] = 1;
-      bands_[a].balloon_rate(ia) = 0.5 * (nu(a) - nu(b)) * g_(v);
+      bands_[a].balloon_rate(ia) = 0.5 * (rate(a, v) - rate(b, v));
     }
   }
+  // A vertex outside every tube, with no unconfined phase at it, is held: its phi is not stepped, so a front
+  // reaching the tube's edge settles against it (reinitialisation keeps it a distance) instead of pressing on it
+  // every step.
+  auto held = [&](int v) {
+    if (constraints_.free_vertices.empty() || constraints_.free_vertices[v]) return false;
+    const int slot = band_slot_[v];
+    if (slot >= 0 && constraints_.unconfined_phase >= 0)
+      for (int e = entry_offset_[slot]; e < entry_offset_[slot + 1]; ++e)
+        if (bands_[entry_band_[e]].phase == constraints_.unconfined_phase) return false;
+    return true;
+  };
   // Evolved rows, and the faces around them first so that the step reads a prefix of the face arrays.
   std::vector<char> evolved, active;
   std::vector<int> order;
   for (auto& band : bands_) {
     evolved.assign(band.vertices.size(), 0);
-    for (int i = 0; i < band.updated_rows; ++i) evolved[i] = 1;
+    for (int i = 0; i < band.updated_rows; ++i) evolved[i] = !held(band.vertices[i]);
     for (const auto& m : band.mirrored) evolved[m.row] = 0;
     band.evolved.clear();
     for (int i = 0; i < band.updated_rows; ++i)
@@ -558,7 +587,9 @@ void LevelSetFlow::explicit_weak_step(Band& band) {
     }
   }
   for (int i : band.evolved)
-    band.phi(i) += dt_ * w.norm(i) * band.inverse_lumped(i) * (-w.div(i) * band.inverse_mass(i) - band.balloon_rate(i));
+    // The mass scaling slows the area terms with the curvature term, so it changes no stationary state.
+    band.phi(i) += dt_ * w.norm(i) * band.inverse_lumped(i) * band.inverse_mass(i) *
+                   (-w.div(i) - band.balloon_rate(i) / band.inverse_lumped(i));
 }
 
 // Eq. 4 (+ the balloon of Section 7.1): phi_t = |grad phi| div(g grad phi / |grad phi|) - nu g |grad phi|, one step
@@ -570,7 +601,6 @@ bool LevelSetFlow::advance(Band& band, double dt) {
   const int updated = band.updated_rows;
   const auto points = band.flux_g.size();
   const double eps2 = options_.epsilon * options_.epsilon;
-  const double nu = balloon_phase_[band.phase] ? options_.balloon : 0.0;
   // Buffers live with the band: no allocation per step (Blender's jemalloc made per-step temporaries 8x slower).
   Band::Work& w = band.work;
   // Data flow: phi -> gradient at the flux points -> Q = |grad phi| there -> divergence of g grad phi / Q, times
@@ -594,7 +624,7 @@ bool LevelSetFlow::advance(Band& band, double dt) {
   if (explicit_step) {
     // In place: row i reads only its own old value.
     w.div.noalias() = band.divergence * w.grad;
-    for (int i = 0; i < updated; ++i) band.phi(i) += dt * w.norm(i) * (w.div(i) - nu * g_(band.vertices[i]));
+    for (int i = 0; i < updated; ++i) band.phi(i) += dt * w.norm(i) * (w.div(i) - band.balloon_rate(i));
     return true;
   }
   w.update.resize(updated);
@@ -610,7 +640,7 @@ bool LevelSetFlow::advance(Band& band, double dt) {
   w.full.head(updated).setZero();
   apply_A(w.full, w.rhs);
   w.rhs *= dt;
-  for (int i = 0; i < updated; ++i) w.rhs(i) += band.phi(i) - dt * nu * g_(band.vertices[i]) * w.norm(i);
+  for (int i = 0; i < updated; ++i) w.rhs(i) += band.phi(i) - dt * band.balloon_rate(i) * w.norm(i);
   w.full.tail(w.full.size() - updated).setZero();
   auto apply_M = [&](const Vector& x, Vector& y) {
     w.full.head(updated) = x;
@@ -687,6 +717,10 @@ void LevelSetFlow::project() {
     for (int w : neighbours[v]) reached |= vertex_phases_(w) == phase;
     const int old_phase = vertex_phases_(v);
     if (options_.keep_segments && phase_size_[old_phase] == 1) reached = false;
+    // Outside every tube a vertex keeps its phase (the hard constraint of the refinement energy).
+    if (!constraints_.free_vertices.empty() && !constraints_.free_vertices[v] &&
+        old_phase != constraints_.unconfined_phase && phase != constraints_.unconfined_phase)
+      reached = false;
     if (!reached) {
       // Keep the old phase: swap the two smallest values so it stays the only negative one.
       for (int e = begin; e < end; ++e) {

@@ -12,6 +12,9 @@ namespace {
 
 double seconds_since(double start) { return thread_seconds() - start; }
 
+// J is stationary when it stays within this fraction of convergence_tolerance (relative) over three periods.
+constexpr double kEnergyWindow = 0.05;
+
 void check_labels(const IntVector& face_labels, int num_faces) {
   if (face_labels.size() != num_faces) {
     std::ostringstream s;
@@ -162,6 +165,22 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
   report.fit_kind_counts.assign(4, 0);
   for (const auto& fit : ops.fits) ++report.fit_kind_counts[static_cast<int>(fit.kind)];
 
+  // The global step of the refinement energy: boundaries move to the best place in their tubes, on either side.
+  const auto search_start = thread_seconds();
+  SearchResult search = search_boundaries(V, F, t, face_labels, g, options.search);
+  if (options.flow.keep_segments) {
+    // A segment the search emptied gets its faces back (the flow then keeps it).
+    std::map<int, int> count;
+    for (int f = 0; f < t.num_faces; ++f) ++count[search.face_labels(f)];
+    for (int f = 0; f < t.num_faces; ++f)
+      if (!count.count(face_labels(f))) search.face_labels(f) = face_labels(f);
+  }
+  const IntVector& start_labels = search.face_labels;
+  report.search_tubes = search.tubes;
+  report.search_sweeps = search.sweeps;
+  for (int f = 0; f < t.num_faces; ++f) report.search_faces_changed += start_labels(f) != face_labels(f);
+  report.seconds_search = seconds_since(search_start);
+
   // Phases: one per label (the unlabelled -1 included), or the two colours of the single level set.
   std::vector<int> label_of_phase;
   std::map<int, int> phase_of_label;
@@ -176,9 +195,13 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
     }
   }
   const int num_phases = static_cast<int>(label_of_phase.size());
-  IntVector face_phases(t.num_faces);
-  for (int f = 0; f < t.num_faces; ++f) face_phases(f) = phase_of_label.at(face_labels(f));
+  IntVector face_phases(t.num_faces), input_face_phases(t.num_faces);
+  for (int f = 0; f < t.num_faces; ++f) {
+    face_phases(f) = phase_of_label.at(start_labels(f));
+    input_face_phases(f) = phase_of_label.at(face_labels(f));
+  }
   const IntVector initial_vertex_labels = vertex_labels_from_faces(V, F, t, face_labels);
+  const IntVector input_phases = vertex_labels_from_faces(V, F, t, input_face_phases);
   const IntVector initial_phases = vertex_labels_from_faces(V, F, t, face_phases);
   // The balloon grows segments into unlabelled space; in single level set mode it grows colour 0.
   std::vector<char> balloon_phase(num_phases, 1);
@@ -187,7 +210,14 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
   else if (phase_of_label.count(-1))
     balloon_phase[phase_of_label.at(-1)] = 0;
 
-  LevelSetFlow flow(V, F, ops, g, initial_phases, num_phases, options.flow, balloon_phase);
+  FlowConstraints constraints;
+  if (!search.free_vertices.empty()) {
+    constraints.free_vertices = std::move(search.free_vertices);
+    constraints.fidelity = std::move(search.fidelity_rate);
+    constraints.reference_phases = input_phases;
+    if (phase_of_label.count(-1) && !options.single_level_set) constraints.unconfined_phase = phase_of_label.at(-1);
+  }
+  LevelSetFlow flow(V, F, ops, g, initial_phases, num_phases, options.flow, balloon_phase, std::move(constraints));
   auto extract = [&]() {
     // Every vertex next to another phase lies in a band: on large meshes the extraction looks only there, so it
     // costs O(band), not O(mesh). A plain edge scan is faster while the bands cover much of the mesh.
@@ -196,7 +226,11 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
                                   small_band ? &flow.band_vertices() : nullptr);
   };
   const ZeroLevelSet initial_curves = extract();
-  report.energy_before = curve_energy(initial_curves, F, g);
+  // The input's boundaries: through the midpoints of the edges whose ends differ, as the flow would start from them.
+  report.energy_before = curve_energy(
+      extract_zero_level_set(V, F, t, input_phases,
+                             [&](int v, int phase) { return input_phases(v) == phase ? -1.0 : 1.0; }),
+      F, g);
   report.time_step = flow.time_step();
   report.mean_edge_length = flow.mean_edge_length();
   report.max_band_size = flow.band_size();
@@ -205,9 +239,10 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
   // Algorithm 1, Steps 2-5.
   const auto flow_start = thread_seconds();
   std::vector<int> components_before;
-  label_components(t, initial_phases, components_before);
+  label_components(t, input_phases, components_before);
   std::vector<std::pair<int, double>> previous_crossings = crossings(initial_curves);
   int quiet_periods = 0, period_steps = 0;
+  double previous_motion = -1, previous_decrease = -1;
   double bare_seconds = 0, bare_overhead = 0;
   std::vector<int> vanished_at(num_phases, -1);  // step at which each phase was first seen empty
   report.reason = "step cap";
@@ -236,10 +271,34 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
     const double scale = std::min(1.0, duration);
     const double motion = crossing_motion(previous_crossings, now_crossings, V, t);
     const double energy = curve_energy(current, F, g);
-    const double previous_energy = report.energy_history.empty() ? report.energy_before : report.energy_history.back();
+    const double previous_energy =
+        report.energy_history.empty() ? curve_energy(initial_curves, F, g) : report.energy_history.back();
     // A curve through a vertex may hop between that vertex's edges while J stays put: stationary J counts too.
-    const bool quiet = motion < options.flow.convergence_tolerance * h * scale ||
-                       std::abs(previous_energy - energy) <= 0.01 * options.flow.convergence_tolerance * scale * energy;
+    // A front settling onto its stationary state moves less each period, geometrically: it is stationary too when
+    // the motion still to come, extrapolated from the last two periods (m r / (1 - r), r the ratio of their
+    // motions), is below the tolerance; so small steps on fine or graded meshes need not crawl the whole way.
+    const double tolerance = options.flow.convergence_tolerance * h;
+    const double decrease = previous_energy - energy;
+    auto settling = [](double now, double before, double limit) {
+      if (!(now >= 0) || !(before > 0)) return false;
+      const double r = now / before;
+      return r < 0.9 && now <= limit && now * r / (1 - r) <= limit;
+    };
+    // Reinitialisation and curves crossing vertices make J jitter by about 1e-4 J from period to period, so J
+    // counts as stationary when it stayed within kEnergyWindow of itself over the last periods.
+    double low = energy, high = energy;
+    for (size_t k = report.energy_history.size() >= 2 ? report.energy_history.size() - 2 : 0;
+         k < report.energy_history.size(); ++k) {
+      low = std::min(low, report.energy_history[k]);
+      high = std::max(high, report.energy_history[k]);
+    }
+    const bool quiet = motion < tolerance * scale ||
+                       (report.energy_history.size() >= 2 &&
+                        high - low <= kEnergyWindow * options.flow.convergence_tolerance * energy) ||
+                       settling(motion, previous_motion, tolerance) ||
+                       settling(decrease, previous_decrease, 0.01 * options.flow.convergence_tolerance * energy);
+    previous_motion = motion;
+    previous_decrease = decrease;
     quiet_periods = quiet ? quiet_periods + 1 : 0;
     previous_crossings = now_crossings;
     report.energy_history.push_back(energy);

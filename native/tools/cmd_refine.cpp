@@ -85,7 +85,9 @@ void write_report(const std::string& path, const RefineResult& result) {
   json.key("seconds").begin_object().key("precompute").value(r.seconds_precompute).key("flow").value(r.seconds_flow);
   json.key("steps").value(r.seconds_steps).key("reinitialise").value(r.seconds_reinitialise);
   json.key("periods").value(r.seconds_periods).key("bare_product").value(r.seconds_bare_product);
-  json.key("output").value(r.seconds_output).end_object();
+  json.key("output").value(r.seconds_output).key("search").value(r.seconds_search).end_object();
+  json.key("search").begin_object().key("tubes").value(r.search_tubes);
+  json.key("faces_changed").value(r.search_faces_changed).key("sweeps").value(r.search_sweeps).end_object();
   json.key("band_size").value(r.band_size).key("max_band_size").value(r.max_band_size);
   json.key("reinitialisations").value(r.reinitialisations).key("band_rebuilds").value(r.band_rebuilds);
   json.key("mass_scaled_vertices").value(r.mass_scaled_vertices);
@@ -127,11 +129,14 @@ int run_refine(int argc, char** argv) {
       {"--balloon", "NU", 1, false, "balloon force nu (Section 7.1), > 0 grows segments, default 0"},
       {"--band", "K", 1, false, "narrow band in rings, default 5"},
       {"--reinit", "K", 1, false, "reinitialise every K steps, default 40"},
-      {"--max-steps", "N", 1, false, "step cap, default automatic (550 explicit, 1000 semi-implicit)"},
+      {"--max-steps", "N", 1, false, "step cap (a safety net), default automatic (5000 explicit, 2000 semi-implicit)"},
       {"--scheme", "S", 1, false, "explicit (default) | semi-implicit"},
       {"--time-step", "DT", 1, false, "time step, default automatic"},
       {"--single-level-set", "", 0, false, "the paper's single U (two-colourable segmentations only)"},
       {"--keep-segments", "", 0, false, "no segment vanishes (each keeps at least one vertex)"},
+      {"--search-width", "W", 1, false,
+       "tube half-width around each boundary, fraction of sqrt(smaller segment's area), default 0.3 (0 = none)"},
+      {"--fidelity", "L", 1, false, "weight of the area moved, fraction of 1 / tube half-width, default 0.02"},
   }};
   const ParsedArgs args = parse_args(argc, argv, command);
   if (args.help) return print_help(command);
@@ -178,6 +183,8 @@ int run_refine(int argc, char** argv) {
   options.flow.scheme = scheme == "explicit" ? Scheme::Explicit : Scheme::SemiImplicit;
   options.single_level_set = args.has("--single-level-set");
   options.flow.keep_segments = args.has("--keep-segments");
+  options.search.width = parse_double("--search-width", args.value("--search-width", "0.3"));
+  options.search.fidelity = parse_double("--fidelity", args.value("--fidelity", "0.02"));
 
   RefineResult result;
   try {
@@ -202,6 +209,14 @@ int run_refine(int argc, char** argv) {
   std::cout << "refined " << mesh_path << ": " << r.steps << " steps, " << (r.converged ? "converged" : "step cap")
             << ", " << r.curve_count << " curves, energy " << r.energy_before << " -> " << r.energy_after << ", "
             << r.seconds_precompute + r.seconds_flow + r.seconds_output << " s\n";
+  // What changed beyond the boundaries' shape, where a user reading the terminal sees it.
+  for (const auto& e : r.events)
+    std::cerr << "segrefine: segment " << e.label << " " << e.kind
+              << (e.kind == "split" ? " into " + std::to_string(e.components_after) + " parts" : std::string()) << "\n";
+  if (!r.converged)
+    std::cerr << "segrefine: warning: stopped at the step cap (" << r.max_steps
+              << " steps) before the boundaries settled; the result depends on where it stopped (raise --max-steps "
+                 "or use --scheme semi-implicit)\n";
   return 0;
 }
 

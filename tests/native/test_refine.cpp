@@ -88,6 +88,7 @@ TEST(Refine, CircleShrinksAsCurveShorteningPredicts) {
     options.criterion = Criterion::Constriction;
     options.flow.scheme = scheme;
     options.flow.convergence_tolerance = 0;  // a shrinking circle never stops: run a fixed time
+    options.search = {0, 0};                 // the paper's pure flow: no tube, no fidelity
     // Start from the curve as it is after initialisation: measure r0 there, not from the face labels.
     options.flow.max_steps = 0;
     const RefineResult start = refine(m.V, m.F, labels, options);
@@ -142,6 +143,7 @@ TEST(Refine, JaggedBoundaryMovesOntoConcaveCrease) {
   const RefineResult r = refine(m.V, m.F, labels, options);
   RefineOptions no_flow = options;
   no_flow.flow.max_steps = 0;
+  no_flow.search.width = 0;  // the input's boundary itself
   const RefineResult start = refine(m.V, m.F, labels, no_flow);
   const auto crease_distance = [](const Vec3& p) {
     return Eigen::Vector2d(p.head<2>().norm() - 0.5, p.z()).norm();
@@ -218,6 +220,7 @@ TEST(Refine, SegmentVanishesCleanly) {
   RefineOptions options;
   options.criterion = Criterion::Constriction;
   options.flow.max_steps = 400;
+  options.search = {0, 0};  // the paper's pure flow shrinks the disc away (the default keeps it: DiscWithNoCreaseStays)
   const RefineResult r = refine(m.V, m.F, labels, options);
   EXPECT_TRUE(r.curves.curves.empty());
   EXPECT_EQ((r.face_labels.array() == 1).count(), 0);

@@ -124,3 +124,52 @@ def gradient_study_level(gradient_operator, surface, kind, n):
     baseline = np.linalg.norm(p1_vertex_gradient(V, F, f) - exact, axis=1)
     interior = np.all((V[:, :2] > 0) & (V[:, :2] < 1), axis=1)
     return mean_edge_length(V, F), ours, baseline, interior
+
+
+def revolution(profile, around):
+    """Closed surface of revolution about z from a profile [(r, z), ...] running pole to pole (r = 0 at both ends),
+    `around` vertices per ring, quads split along one diagonal, outward winding."""
+    profile = np.asarray(profile, float)
+    rings = profile[1:-1]
+    theta = 2 * np.pi * np.arange(around) / around
+    V = [[0.0, 0.0, profile[0, 1]]]
+    for r, z in rings:
+        V.extend(np.column_stack([r * np.cos(theta), r * np.sin(theta), np.full(around, z)]))
+    V.append([0.0, 0.0, profile[-1, 1]])
+    V = np.array(V)
+    top = len(V) - 1
+    F = []
+    ring = lambda k: 1 + k * around + np.arange(around)
+    nxt = lambda a: np.roll(a, -1)
+    a = ring(0)
+    F.extend(np.column_stack([np.zeros(around, int), nxt(a), a]))
+    for k in range(len(rings) - 1):
+        a, b = ring(k), ring(k + 1)
+        F.extend(np.column_stack([a, nxt(a), nxt(b)]))
+        F.extend(np.column_stack([a, nxt(b), b]))
+    a = ring(len(rings) - 1)
+    F.extend(np.column_stack([a, nxt(a), np.full(around, top)]))
+    return V, np.array(F, dtype=np.int32)
+
+
+def arc_length_profile(points, samples):
+    """Resamples a polyline profile [(r, z), ...] at `samples` + 1 points equally spaced in arc length."""
+    points = np.asarray(points, float)
+    s = np.concatenate([[0], np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1))])
+    t = np.linspace(0, s[-1], samples + 1)
+    return np.column_stack([np.interp(t, s, points[:, 0]), np.interp(t, s, points[:, 1])])
+
+
+def limb(samples=260, around=96, body=1.0, radius=0.35, length=1.5):
+    """A sphere (the body) with a cylinder (the limb, rounded tip) growing out along +z: one concave crease ring
+    where they meet, at z = crease. Returns V, F, crease z, and the profile's arc-length spacing."""
+    crease = np.sqrt(body ** 2 - radius ** 2)
+    phi = np.linspace(-np.pi / 2, np.arcsin(crease / body), 400)
+    sphere = np.column_stack([body * np.cos(phi), body * np.sin(phi)])
+    shaft = np.column_stack([np.full(200, radius), np.linspace(crease, crease + length, 200)])
+    a = np.linspace(0, np.pi / 2, 100)
+    tip = np.column_stack([radius * np.cos(a), crease + length + radius * np.sin(a)])
+    profile = arc_length_profile(np.vstack([sphere, shaft[1:], tip[1:]]), samples)
+    spacing = float(np.linalg.norm(np.diff(profile, axis=0), axis=1).mean())
+    V, F = revolution(profile, around)
+    return V, F, crease, spacing

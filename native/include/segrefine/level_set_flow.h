@@ -33,16 +33,16 @@ enum class Scheme {
   Explicit,      // U^{n+1} = U^n + dt A(U^n) U^n, the paper's scheme
 };
 
-constexpr int kAutomaticExplicitSteps = 550;
-constexpr int kAutomaticSemiImplicitSteps = 1000;
+constexpr int kAutomaticExplicitSteps = 5000;
+constexpr int kAutomaticSemiImplicitSteps = 2000;
 
 struct FlowOptions {
   Scheme scheme = Scheme::Explicit;
   Divergence divergence = Divergence::Weak;
   int band_rings = 5;        // Omega = the k-ring of the curves (Step 2); the paper uses 7 (docs/design.md)
   int reinit_interval = 40;  // reinitialise to signed distances every k steps (the paper: 20-40)
-  // Hard cap (DESIGN.md note 11); -1 = automatic: kAutomaticExplicitSteps explicit steps (at the default
-  // explicit_stability they cover the flow time of 1000 steps at half the stability bound), 1000 semi-implicit.
+  // Hard cap (docs/design.md, "Convergence"); -1 = automatic: kAutomaticExplicitSteps explicit steps or
+  // kAutomaticSemiImplicitSteps semi-implicit ones, a safety net that converging runs do not reach.
   int max_steps = -1;
   // Time step; 0 = automatic, from dt_stable = 2 / lambda, lambda the 95th percentile over vertices of Gershgorin
   // bounds on the P1 Laplacian's eigenvalues. Explicit: the paper's rule (1/100 of the squared total curve length)
@@ -70,6 +70,18 @@ struct FlowOptions {
   int convergence_periods = 2;
 };
 
+// Where the refinement energy (boundary_search.h) confines and holds the fronts; empty members leave them free.
+struct FlowConstraints {
+  // #V: vertices whose phase may change; a vertex outside every tube keeps its phase, except between a phase and
+  // unconfined_phase.
+  std::vector<char> free_vertices;
+  int unconfined_phase = -1;
+  // #V fidelity lambda of J (the L1 term to the input): phase p's front at vertex v moves toward the input's
+  // boundary with normal speed fidelity(v), growing p where reference_phases(v) == p and shrinking it elsewhere.
+  Vector fidelity;
+  IntVector reference_phases;
+};
+
 class LevelSetFlow {
  public:
   // ---- construction
@@ -77,9 +89,10 @@ class LevelSetFlow {
   //   g              #V indicator in [0, 1] (Definition 3.5)
   //   vertex_phases  #V initial phase of every vertex, 0 .. num_phases-1
   //   balloon_phase  num_phases flags: phases the balloon force acts on (empty = all)
+  //   constraints    the tube and the fidelity term (none by default: the paper's flow)
   LevelSetFlow(const Vertices& V, const Faces& F, const DifferentialOperators& ops, const Vector& g,
                const IntVector& vertex_phases, int num_phases, const FlowOptions& options,
-               std::vector<char> balloon_phase = {});
+               std::vector<char> balloon_phase = {}, FlowConstraints constraints = {});
 
   // ---- methods
   // Resets phi to signed distances, seeded exactly from the zero crossings (DESIGN.md note 7), so the curves do not
@@ -140,7 +153,8 @@ class LevelSetFlow {
     Vector inverse_lumped, inverse_mass;  // per updated row: 1 / lumped area, 1 / (mass-scaled) lumped area
     // Semi-implicit weak: the face gradients and -M^-1 P^T diag(area) as matrices.
     SparseMatrix flux;
-    // Rows the step evolves, faces it reads, and the balloon rate nu g per updated row. In the explicit weak
+    // Rows the step evolves, faces it reads, and the normal speed per updated row of the area terms (nu g of the
+    // balloon plus the fidelity). In the explicit weak
     // scheme a row where only this phase and a lower one meet is evolved by the lower one alone (`mirrored`).
     std::vector<int> evolved;
     int active_faces = 0;
@@ -178,6 +192,7 @@ class LevelSetFlow {
   FlowOptions options_;
   int num_phases_;
   std::vector<char> balloon_phase_;
+  FlowConstraints constraints_;
   IntVector vertex_phases_;
   std::vector<Band> bands_;
   bool initialised_ = false;

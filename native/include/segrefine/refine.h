@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "segrefine/boundary_search.h"
 #include "segrefine/colour.h"
 #include "segrefine/concavity.h"
 #include "segrefine/level_set_flow.h"
@@ -28,6 +29,9 @@ struct RefineOptions {
   ColourOptions colour;
   Vector indicator;  // #V g in [0, 1], used with Criterion::Custom
   FlowOptions flow;
+  // The refinement energy's search tube and fidelity (boundary_search.h); width 0 and fidelity 0 give the paper's
+  // pure flow of Eq. 4.
+  SearchOptions search;
   // The paper's single level set U with alternating signs: only for segmentations whose adjacency graph is
   // two-colourable (kept to compare against; the default handles any segmentation).
   bool single_level_set = false;
@@ -58,7 +62,7 @@ struct RefineReport {
   bool converged = false;
   std::string reason;  // "stationary" (zero set stopped moving) or "step cap"
   // CPU seconds of the calling thread (cpu_clock.h): wall time on an idle machine, not inflated by other jobs.
-  double seconds_precompute = 0, seconds_flow = 0, seconds_output = 0;
+  double seconds_precompute = 0, seconds_search = 0, seconds_flow = 0, seconds_output = 0;  // search: part of precompute
   double seconds_steps = 0;         // parts of seconds_flow: flow steps, reinitialisations, and the end-of-period
   double seconds_reinitialise = 0;  // work (curve extraction, convergence test, energy, progress callback)
   double seconds_periods = 0;
@@ -73,7 +77,8 @@ struct RefineReport {
   double time_step = 0, gamma = 0, mean_edge_length = 0;
   int curve_count = 0;
   double curve_length = 0;
-  double energy_before = 0, energy_after = 0;  // J of Eq. 2 over all curves
+  int search_tubes = 0, search_faces_changed = 0, search_sweeps = 0;  // SearchResult's counts
+  double energy_before = 0, energy_after = 0;  // J of Eq. 2 over all curves (before: the input's boundaries)
   std::vector<double> energy_history;          // J after each reinitialisation period
   std::vector<int> fit_kind_counts;             // vertices per FitKind
   std::vector<TopologyEvent> events;

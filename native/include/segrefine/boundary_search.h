@@ -1,0 +1,50 @@
+// The global step of the refinement energy (docs/design.md, "Refinement energy"): every boundary between two
+// labelled segments is moved to the minimum of
+//   J(S) = sum over boundary edges of |e| g_e  +  lambda * area(S xor S0)
+// among the segmentations S that differ from the input S0 only inside the search tube around that boundary, by a
+// minimum cut of the tube's faces. It looks on both sides of the boundary at once, so a boundary placed a few rings
+// into a limb finds the crease at its root as well as one placed on the body. The level-set flow then polishes the
+// result through faces under the same energy and the same tube (FlowOptions::fidelity, FlowOptions::free_vertices).
+#pragma once
+
+#include <vector>
+
+#include "segrefine/mesh_topology.h"
+
+namespace segrefine {
+
+struct SearchOptions {
+  // Tube half-width around the boundary between segments a and b, as a fraction of sqrt(min(area a, area b)):
+  // scale-free and resolution-free, and below the inradius of a disc-shaped segment (0.3 sqrt(pi r^2) = 0.53 r), so
+  // the search alone never makes a round segment vanish. At least kMinimumTubeRings mean edge lengths. 0 = no search
+  // and no tube (the paper's flow).
+  double width = 0.3;
+  // lambda of J, as a fraction of 1 / (tube half-width): a crease whose g is below 1 - fidelity is reached from
+  // anywhere in the tube; with nothing to snap to, a boundary stays where it is (a move costs area, not length).
+  double fidelity = 0.02;
+};
+
+constexpr double kMinimumTubeRings = 2.0;
+// A tube stops kCoreRings mean edge lengths short of a segment's depth (the largest distance of its vertices from
+// its boundary), so the segment keeps a core, unless it is a sliver no deeper than kVanishingDepthRings: only
+// those may vanish.
+constexpr double kVanishingDepthRings = 3.0;
+constexpr double kCoreRings = 2.0;
+
+struct SearchResult {
+  IntVector face_labels;            // #F labels after the search (the input's where nothing moved)
+  std::vector<char> free_vertices;  // #V: inside some tube (the flow may move their phase); empty = no tube
+  Vector fidelity_rate;             // #V lambda of the tube the vertex lies in (the largest), 0 outside
+  int tubes = 0;                    // labelled boundaries searched
+  int faces_changed = 0;            // faces whose label the search changed
+  int sweeps = 0;                   // passes over the boundaries until no face changed (at most kMaxSweeps)
+};
+
+constexpr int kMaxSearchSweeps = 3;
+
+// face_labels: #F, -1 = unlabelled. Boundaries with the unlabelled region are neither searched nor confined (the
+// balloon force decides where labelled segments go there). g: #V indicator in [0, 1].
+SearchResult search_boundaries(const Vertices& V, const Faces& F, const MeshTopology& t, const IntVector& face_labels,
+                               const Vector& g, const SearchOptions& options);
+
+}  // namespace segrefine
