@@ -95,7 +95,10 @@ std::vector<std::pair<int, double>> crossings(const ZeroLevelSet& z) {
 // Largest displacement of a crossing between two extractions (both ways): a crossing on an edge crossed before
 // moved along it; one on a newly crossed edge moved from the nearest old crossing on an edge sharing a vertex with
 // it (a curve passing through a vertex hops between its edges without moving), else by the whole edge.
-double crossing_motion(const std::vector<std::pair<int, double>>& before,
+struct Motion {
+  double max = 0, mean = 0;
+};
+Motion crossing_motion(const std::vector<std::pair<int, double>>& before,
                        const std::vector<std::pair<int, double>>& after, const Vertices& V, const MeshTopology& t) {
   auto point = [&](int e, double u) -> Vec3 { return (1 - u) * V.row(t.edges(e, 0)) + u * V.row(t.edges(e, 1)); };
   auto one_way = [&](const std::vector<std::pair<int, double>>& from, const std::vector<std::pair<int, double>>& to) {
@@ -103,7 +106,7 @@ double crossing_motion(const std::vector<std::pair<int, double>>& before,
       auto it = std::lower_bound(to.begin(), to.end(), std::make_pair(e, -1.0));
       return (it != to.end() && it->first == e) ? it : to.end();
     };
-    double motion = 0;
+    Motion motion;
     for (const auto& [e, u] : from) {
       const Vec3 p = point(e, u);
       double best = (V.row(t.edges(e, 0)) - V.row(t.edges(e, 1))).norm();
@@ -118,11 +121,13 @@ double crossing_motion(const std::vector<std::pair<int, double>>& before,
               if (other != to.end()) best = std::min(best, (point(other->first, other->second) - p).norm());
             }
       }
-      motion = std::max(motion, best);
+      motion.max = std::max(motion.max, best);
+      motion.mean += best / static_cast<double>(from.size());
     }
     return motion;
   };
-  return std::max(one_way(after, before), one_way(before, after));
+  const Motion a = one_way(after, before), b = one_way(before, after);
+  return {std::max(a.max, b.max), std::max(a.mean, b.mean)};
 }
 
 }  // namespace
@@ -269,7 +274,8 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
     const double h = flow.mean_edge_length();
     const double duration = period_steps * flow.time_step() / (options.flow.reinit_interval * h * h);
     const double scale = std::min(1.0, duration);
-    const double motion = crossing_motion(previous_crossings, now_crossings, V, t);
+    const Motion moved = crossing_motion(previous_crossings, now_crossings, V, t);
+    const double motion = moved.max;
     const double energy = curve_energy(current, F, g);
     const double previous_energy =
         report.energy_history.empty() ? curve_energy(initial_curves, F, g) : report.energy_history.back();
@@ -292,8 +298,10 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
       low = std::min(low, report.energy_history[k]);
       high = std::max(high, report.energy_history[k]);
     }
+    // J alone can stall while fronts still move (a loop sliding past a sphere's equator keeps its length), so the
+    // J window counts only when the crossings moved little on average (a few hop, most must not).
     const bool quiet = motion < tolerance * scale ||
-                       (report.energy_history.size() >= 2 &&
+                       (report.energy_history.size() >= 2 && moved.mean < tolerance * scale &&
                         high - low <= kEnergyWindow * options.flow.convergence_tolerance * energy) ||
                        settling(motion, previous_motion, tolerance) ||
                        settling(decrease, previous_decrease, 0.01 * options.flow.convergence_tolerance * energy);

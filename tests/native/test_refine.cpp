@@ -293,6 +293,9 @@ TEST(Refine, DeterministicAndSchemesAgree) {
   const IntVector labels = neck_cut(m, 0.3);
   RefineOptions options = neck_options();
   options.flow.scheme = Scheme::SemiImplicit;  // the explicit default is the run compared with below
+  // The paper's pure flow: under the default energy the semi-implicit scheme settles 0.3 edges further from this
+  // shallow neck than the explicit one (docs/design.md, "Refinement energy").
+  options.search = {0, 0};
   const RefineResult a = refine(m.V, m.F, labels, options);
   const RefineResult b = refine(m.V, m.F, labels, options);
   ASSERT_EQ(a.curves.curves.size(), b.curves.curves.size());

@@ -1,0 +1,90 @@
+"""The default refinement energy (boundary_search.h): boundaries find a crease on either side within their tube,
+stay put where there is nothing to find, and the run ends stationary, not at the step cap."""
+import numpy as np
+import pytest
+
+import _segrefine
+from meshes import limb, revolution
+
+
+@pytest.fixture(scope="module")
+def limb_mesh():
+    return limb()
+
+
+def ring_labels(V, F, z):
+    return (V[F].mean(axis=1)[:, 2] > z).astype(np.int32)
+
+
+@pytest.mark.parametrize("side", [-1, 1])
+@pytest.mark.parametrize("rings", [2, 4, 6])
+def test_limb_boundary_finds_the_crease_from_either_side(limb_mesh, side, rings):
+    V, F, crease, h = limb_mesh
+    out = _segrefine.refine(V, F, ring_labels(V, F, crease + side * rings * h))
+    report = out["report"]
+    assert report["converged"], report["reason"]
+    assert len(out["curves"]) == 1
+    points = out["curves"][0]["points"]
+    # Near the crease ring (r = 0.35) the distance along the surface is |z - crease| on the limb and about that on
+    # the body (the sphere meets the ring at z = crease). Tolerance: half a profile edge.
+    assert np.abs(points[:, 2] - crease).mean() < 0.5 * h
+    assert report["energy_after"] < report["energy_before"]
+
+
+def test_a_longer_budget_changes_nothing(limb_mesh):
+    V, F, crease, h = limb_mesh
+    labels = ring_labels(V, F, crease - 4 * h)
+    out = _segrefine.refine(V, F, labels)
+    longer = _segrefine.refine(V, F, labels, max_steps=2 * out["report"]["steps"], convergence_tolerance=0)
+    assert np.mean(out["face_labels"] != longer["face_labels"]) <= 0.005
+
+
+def cylinder(around=96, rings=120, radius=0.5, length=3.0):
+    """Closed cylinder (flat caps at z = 0 and z = length) as a surface of revolution."""
+    cap = np.linspace(0, radius, 12)
+    profile = np.vstack([np.column_stack([cap, np.zeros_like(cap)]),
+                         np.column_stack([np.full(rings - 2, radius), np.linspace(0, length, rings)[1:-1]]),
+                         np.column_stack([cap[::-1], np.full_like(cap, length)])])
+    return revolution(profile, around), length / (rings - 1)
+
+
+def test_ring_on_a_cylinder_stays_where_it_is():
+    (V, F), h = cylinder()
+    out = _segrefine.refine(V, F, ring_labels(V, F, 1.3), criterion="concavity")
+    assert out["report"]["converged"]
+    z = np.vstack([c["points"] for c in out["curves"]])[:, 2]
+    assert np.abs(z - 1.3).max() < h, "within one ring"
+
+
+def test_meridian_of_a_torus_stays_where_it_is():
+    n_u, n_v, R, r = 120, 40, 1.0, 0.35
+    u, v = np.meshgrid(2 * np.pi * np.arange(n_u) / n_u, 2 * np.pi * np.arange(n_v) / n_v, indexing="ij")
+    V = np.column_stack([((R + r * np.cos(v)) * np.cos(u)).ravel(), ((R + r * np.cos(v)) * np.sin(u)).ravel(),
+                         (r * np.sin(v)).ravel()])
+    i, j = np.mgrid[0:n_u, 0:n_v]
+    a = (i * n_v + j).ravel()
+    b = (((i + 1) % n_u) * n_v + j).ravel()
+    c = (i * n_v + (j + 1) % n_v).ravel()
+    d = (((i + 1) % n_u) * n_v + (j + 1) % n_v).ravel()
+    F = np.vstack([np.column_stack([a, b, d]), np.column_stack([a, d, c])]).astype(np.int32)
+    angle = np.arctan2(V[F].mean(axis=1)[:, 1], V[F].mean(axis=1)[:, 0])
+    labels = ((angle > 0.3) & (angle < 2.5)).astype(np.int32)  # two meridian loops bound segment 1
+    out = _segrefine.refine(V, F, labels, criterion="constriction")
+    assert out["report"]["converged"]
+    step = 2 * np.pi / n_u
+    for c in out["curves"]:
+        theta = np.arctan2(c["points"][:, 1], c["points"][:, 0])
+        target = 0.3 if abs(theta.mean() - 0.3) < abs(theta.mean() - 2.5) else 2.5
+        assert np.abs(theta - target).max() < 1.5 * step, "within one ring of the start (and a half for the label)"
+
+
+def test_dumbbell_loop_settles_at_the_neck():
+    z = np.linspace(-1, 1, 161)
+    r = np.sqrt(np.clip(1 - z ** 2, 0, None)) * (0.55 - 0.35 * np.cos(2 * np.pi * z))
+    V, F = revolution(np.column_stack([r, z]), 96)  # small triangles at the poles
+    out = _segrefine.refine(V, F, ring_labels(V, F, 0.22), criterion="constriction")
+    assert out["report"]["converged"], out["report"]["reason"]
+    assert len(out["curves"]) == 1
+    points = out["curves"][0]["points"]
+    assert np.abs(points[:, 2]).max() < 2 / 160, "within one edge of the neck at z = 0"
+    assert out["curves"][0]["length"] == pytest.approx(2 * np.pi * 0.2, rel=0.02)
