@@ -69,7 +69,8 @@ py::dict report_to_dict(const RefineReport& r) {
   d["converged"] = r.converged;
   d["reason"] = r.reason;
   d["seconds"] = py::dict(py::arg("precompute") = r.seconds_precompute, py::arg("flow") = r.seconds_flow,
-                          py::arg("output") = r.seconds_output, py::arg("search") = r.seconds_search, py::arg("steps") = r.seconds_steps,
+                          py::arg("output") = r.seconds_output, py::arg("search") = r.seconds_search,
+                          py::arg("steps") = r.seconds_steps,
                           py::arg("reinitialise") = r.seconds_reinitialise, py::arg("periods") = r.seconds_periods,
                           py::arg("bare_product") = r.seconds_bare_product,
                           py::arg("total") = r.seconds_precompute + r.seconds_flow + r.seconds_output);

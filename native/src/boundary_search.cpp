@@ -1,11 +1,10 @@
 #include "segrefine/boundary_search.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <queue>
-
-#include <Eigen/Geometry>
 
 #include "segrefine/max_flow.h"
 
@@ -18,11 +17,13 @@ struct Tube {
   std::vector<int> faces;  // faces labelled a or b in the input whose corners are all within the half-width
 };
 
-// Vertices within `width` of the seeds along edges that touch a face labelled a or b, by Dijkstra over the edge
-// graph (a path along edges overestimates the geodesic distance by at most 2/sqrt(3) on a regular triangulation:
-// the tube is at worst that much narrower). `distance` is #V, +inf on entry and restored on return.
-void tube_vertices(const Vertices& V, const MeshTopology& t, const IntVector& labels, int a, int b,
-                   const std::vector<int>& seeds, double width, Vector& distance, std::vector<int>& reached) {
+// Multi-source Dijkstra over the edge graph, through the edges `walk(e)` accepts, up to `limit`: distance(v) for
+// every vertex reached (listed in `reached`). `distance` is #V, +inf on entry; the caller restores it. A path along
+// edges overestimates the geodesic distance by at most 2/sqrt(3) on a regular triangulation, so tubes are at worst
+// that much narrower than their half-width.
+template <typename Walk>
+void edge_distances(const Vertices& V, const MeshTopology& t, const std::vector<int>& seeds, double limit,
+                    const Walk& walk, Vector& distance, std::vector<int>& reached) {
   using Entry = std::pair<double, int>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap;
   reached.clear();
@@ -32,25 +33,41 @@ void tube_vertices(const Vertices& V, const MeshTopology& t, const IntVector& la
       reached.push_back(v);
       heap.push({0.0, v});
     }
-  auto edge_in_pair = [&](int e) {
-    for (int k = 0; k < 2; ++k) {
-      const int f = t.edge_faces(e, k);
-      if (f >= 0 && (labels(f) == a || labels(f) == b)) return true;
-    }
-    return false;
-  };
   while (!heap.empty()) {
     const auto [d, v] = heap.top();
     heap.pop();
     if (d > distance(v)) continue;
     for (int w : t.vertex_neighbors[v]) {
       const double next = d + (V.row(v) - V.row(w)).norm();
-      if (next > width || next >= distance(w) || !edge_in_pair(t.edge_between(v, w))) continue;
+      if (next > limit || next >= distance(w) || !walk(t.edge_between(v, w))) continue;
       if (!std::isfinite(distance(w))) reached.push_back(w);
       distance(w) = next;
       heap.push({next, w});
     }
   }
+}
+
+// Depth of each label: the largest distance of its vertices from the vertices it shares with another label.
+std::map<int, double> segment_depths(const Vertices& V, const Faces& F, const MeshTopology& t,
+                                     const IntVector& face_labels) {
+  const int kShared = -3, kUnseen = -2;
+  IntVector vertex_label = IntVector::Constant(t.num_vertices, kUnseen);
+  for (int f = 0; f < t.num_faces; ++f)
+    for (int k = 0; k < 3; ++k) {
+      int& l = vertex_label(F(f, k));
+      l = l == kUnseen ? face_labels(f) : (l == face_labels(f) ? l : kShared);
+    }
+  std::vector<int> seeds, reached;
+  for (int v = 0; v < t.num_vertices; ++v)
+    if (vertex_label(v) == kShared) seeds.push_back(v);
+  // Two vertices inside different labels are never adjacent, so the walk needs no filter to stay in each label.
+  Vector distance = Vector::Constant(t.num_vertices, INFINITY);
+  edge_distances(
+      V, t, seeds, INFINITY, [](int) { return true; }, distance, reached);
+  std::map<int, double> depth;
+  for (int v : reached)
+    if (vertex_label(v) >= 0) depth[vertex_label(v)] = std::max(depth[vertex_label(v)], distance(v));
+  return depth;
 }
 
 }  // namespace
@@ -72,15 +89,12 @@ SearchResult search_boundaries(const Vertices& V, const Faces& F, const MeshTopo
     face_area(f) = 0.5 * (p1 - p0).cross(p2 - p0).norm();
     label_area[face_labels(f)] += face_area(f);
   }
-  double edge_sum = 0;
   Vector edge_cost(t.edges.rows());
   for (Eigen::Index e = 0; e < t.edges.rows(); ++e) {
     const int u = t.edges(e, 0), v = t.edges(e, 1);
-    const double length = (V.row(u) - V.row(v)).norm();
-    edge_sum += length;
-    edge_cost(e) = length * 0.5 * (g(u) + g(v));
+    edge_cost(e) = (V.row(u) - V.row(v)).norm() * 0.5 * (g(u) + g(v));
   }
-  const double h = edge_sum / std::max<Eigen::Index>(1, t.edges.rows());
+  const double h = mean_edge_length(V, t);
 
   // The labelled boundaries of the input and the vertices on them.
   std::map<std::pair<int, int>, std::vector<int>> seeds;
@@ -94,35 +108,9 @@ SearchResult search_boundaries(const Vertices& V, const Faces& F, const MeshTopo
     s.push_back(t.edges(e, 1));
   }
 
-  // Depth of each segment: the largest distance of its vertices from its boundary (one Dijkstra from every
-  // boundary vertex, within the segment). A tube stops kCoreRings short of a segment's depth, so every segment
-  // deeper than kVanishingDepthRings keeps a core the search and the flow cannot take: only slivers may vanish.
-  std::map<int, double> depth;
-  {
-    IntVector vertex_label = IntVector::Constant(t.num_vertices, -2);  // -3: on a boundary between labels
-    for (int f = 0; f < t.num_faces; ++f)
-      for (int k = 0; k < 3; ++k) {
-        int& l = vertex_label(F(f, k));
-        l = l == -2 ? face_labels(f) : (l == face_labels(f) ? l : -3);
-      }
-    Vector d = Vector::Constant(t.num_vertices, INFINITY);
-    using Entry = std::pair<double, int>;
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> heap;
-    for (int v = 0; v < t.num_vertices; ++v)
-      if (vertex_label(v) == -3) heap.push({d(v) = 0, v});
-    while (!heap.empty()) {
-      const auto [dv, v] = heap.top();
-      heap.pop();
-      if (dv > d(v)) continue;
-      for (int w : t.vertex_neighbors[v]) {
-        if (vertex_label(w) == -3) continue;
-        const double next = dv + (V.row(v) - V.row(w)).norm();
-        if (next < d(w)) heap.push({d(w) = next, w});
-      }
-    }
-    for (int v = 0; v < t.num_vertices; ++v)
-      if (vertex_label(v) >= 0 && std::isfinite(d(v))) depth[vertex_label(v)] = std::max(depth[vertex_label(v)], d(v));
-  }
+  // A tube stops kCoreRings short of a segment's depth, so every segment deeper than kVanishingDepthRings keeps a
+  // core the search and the flow cannot take: only slivers may vanish.
+  std::map<int, double> depth = segment_depths(V, F, t, face_labels);
   auto reach_into = [&](int label, double width) {
     const double d = depth.count(label) ? depth[label] : 0.0;
     return d > kVanishingDepthRings * h ? std::min(width, d - kCoreRings * h) : width;
@@ -141,7 +129,14 @@ SearchResult search_boundaries(const Vertices& V, const Faces& F, const MeshTopo
         std::max(options.width * std::sqrt(std::min(label_area[tube.a], label_area[tube.b])), kMinimumTubeRings * h);
     tube.lambda = options.fidelity / width;
     const double reach_a = reach_into(tube.a, width), reach_b = reach_into(tube.b, width);
-    tube_vertices(V, t, face_labels, tube.a, tube.b, pair_seeds, std::max(reach_a, reach_b), distance, reached);
+    auto in_pair = [&](int e) {
+      for (int k = 0; k < 2; ++k) {
+        const int f = t.edge_faces(e, k);
+        if (f >= 0 && (face_labels(f) == tube.a || face_labels(f) == tube.b)) return true;
+      }
+      return false;
+    };
+    edge_distances(V, t, pair_seeds, std::max(reach_a, reach_b), in_pair, distance, reached);
     for (int v : reached)
       for (int f : t.vertex_faces[v]) {
         const int l = face_labels(f);
@@ -204,7 +199,6 @@ SearchResult search_boundaries(const Vertices& V, const Faces& F, const MeshTopo
     }
     if (changed == 0) break;
   }
-  for (int f = 0; f < t.num_faces; ++f) result.faces_changed += labels(f) != face_labels(f);
   return result;
 }
 

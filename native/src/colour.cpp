@@ -98,10 +98,7 @@ Vector colour_indicator(const Vertices& V, const DifferentialOperators& ops, con
   double gamma = options.gamma;
   if (gamma == 0) {
     // Colour edges are thin: take the median over the vertices that see one (above 1% of the strongest).
-    double mean_edge = 0;
-    const auto& edges = ops.topology.edges;
-    for (Eigen::Index e = 0; e < edges.rows(); ++e) mean_edge += (V.row(edges(e, 0)) - V.row(edges(e, 1))).norm();
-    mean_edge /= static_cast<double>(edges.rows());
+    const double mean_edge = mean_edge_length(V, ops.topology);
     const double floor = 0.01 * magnitude.maxCoeff();
     std::vector<double> values;
     for (int v = 0; v < n; ++v)

@@ -35,20 +35,42 @@ bool MinCut::levels() {
   return level_[nodes_ + 1] >= 0;
 }
 
-double MinCut::push(int v, double limit) {
-  if (v == nodes_ + 1) return limit;
-  for (int& i = next_[v]; i < static_cast<int>(out_[v].size()); ++i) {
-    const int id = out_[v][i];
-    Arc& arc = arcs_[id];
-    if (arc.residual <= 0 || level_[arc.to] != level_[v] + 1) continue;
-    const double pushed = push(arc.to, std::min(limit, arc.residual));
-    if (pushed > 0) {
-      arc.residual -= pushed;
-      arcs_[id ^ 1].residual += pushed;
+// One augmenting path in the level graph from the source, found depth first with an explicit stack (a path may be
+// as long as the graph is deep, too deep for recursion on a thread's stack); next_ keeps each node's first arc not
+// yet known to be blocked, so a phase scans every arc once. Returns the flow pushed, 0 when the sink is cut off.
+double MinCut::augment() {
+  const int s = nodes_, t = nodes_ + 1;
+  path_.clear();  // arc ids from the source
+  int v = s;
+  while (true) {
+    if (v == t) {
+      double pushed = std::numeric_limits<double>::infinity();
+      for (int id : path_) pushed = std::min(pushed, arcs_[id].residual);
+      for (int id : path_) {
+        arcs_[id].residual -= pushed;
+        arcs_[id ^ 1].residual += pushed;
+      }
       return pushed;
     }
+    int& i = next_[v];
+    while (i < static_cast<int>(out_[v].size())) {
+      const Arc& arc = arcs_[out_[v][i]];
+      if (arc.residual > 0 && level_[arc.to] == level_[v] + 1) break;
+      ++i;
+    }
+    if (i < static_cast<int>(out_[v].size())) {
+      path_.push_back(out_[v][i]);
+      v = arcs_[out_[v][i]].to;
+      continue;
+    }
+    // v is blocked: drop it from the level graph and retreat one arc.
+    level_[v] = -1;
+    if (path_.empty()) return 0;
+    const int id = path_.back();
+    path_.pop_back();
+    v = arcs_[id ^ 1].to;
+    ++next_[v];
   }
-  return 0;
 }
 
 double MinCut::solve() {
@@ -61,12 +83,11 @@ double MinCut::solve() {
     if (source_[a] - direct > 0) add_arc_pair(s, a, source_[a] - direct, 0);
     if (sink_[a] - direct > 0) add_arc_pair(a, t, sink_[a] - direct, 0);
   }
-  // Augmenting paths are found depth first: the recursion is as deep as the level graph, at most the node count.
-  // Tube graphs are a few rings across, so the levels stay shallow.
   while (levels()) {
     next_.assign(nodes_ + 2, 0);
-    for (double f; (f = push(s, std::numeric_limits<double>::infinity())) > 0;) total += f;
+    for (double f; (f = augment()) > 0;) total += f;
   }
+  // The last BFS found the sink unreachable: the nodes it reached are the source side of a minimum cut.
   side_.assign(nodes_, 0);
   for (int a = 0; a < nodes_; ++a) side_[a] = level_[a] >= 0;
   return total;

@@ -239,4 +239,10 @@ std::vector<int> k_ring(const MeshTopology& topology, const std::vector<int>& se
   return ring;
 }
 
+double mean_edge_length(const Vertices& V, const MeshTopology& t) {
+  double sum = 0;
+  for (Eigen::Index e = 0; e < t.edges.rows(); ++e) sum += (V.row(t.edges(e, 0)) - V.row(t.edges(e, 1))).norm();
+  return sum / static_cast<double>(std::max<Eigen::Index>(1, t.edges.rows()));
+}
+
 }  // namespace segrefine

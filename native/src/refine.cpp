@@ -4,6 +4,7 @@
 #include <map>
 #include <sstream>
 
+#include "segrefine/convergence.h"
 #include "segrefine/cpu_clock.h"
 #include "segrefine/labels.h"
 
@@ -11,9 +12,6 @@ namespace segrefine {
 namespace {
 
 double seconds_since(double start) { return thread_seconds() - start; }
-
-// J is stationary when it stays within this fraction of convergence_tolerance (relative) over three periods.
-constexpr double kEnergyWindow = 0.05;
 
 void check_labels(const IntVector& face_labels, int num_faces) {
   if (face_labels.size() != num_faces) {
@@ -80,54 +78,6 @@ std::map<int, int> two_colouring(const MeshTopology& t, const IntVector& face_la
     }
   }
   return colour;
-}
-
-// (edge, position along it) of every edge crossing of the curves, sorted by edge.
-std::vector<std::pair<int, double>> crossings(const ZeroLevelSet& z) {
-  std::vector<std::pair<int, double>> out;
-  for (const auto& c : z.curves)
-    for (const auto& p : c.points)
-      if (p.edge >= 0) out.emplace_back(p.edge, p.edge_t);
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
-// Largest displacement of a crossing between two extractions (both ways): a crossing on an edge crossed before
-// moved along it; one on a newly crossed edge moved from the nearest old crossing on an edge sharing a vertex with
-// it (a curve passing through a vertex hops between its edges without moving), else by the whole edge.
-struct Motion {
-  double max = 0, mean = 0;
-};
-Motion crossing_motion(const std::vector<std::pair<int, double>>& before,
-                       const std::vector<std::pair<int, double>>& after, const Vertices& V, const MeshTopology& t) {
-  auto point = [&](int e, double u) -> Vec3 { return (1 - u) * V.row(t.edges(e, 0)) + u * V.row(t.edges(e, 1)); };
-  auto one_way = [&](const std::vector<std::pair<int, double>>& from, const std::vector<std::pair<int, double>>& to) {
-    auto find = [&](int e) {
-      auto it = std::lower_bound(to.begin(), to.end(), std::make_pair(e, -1.0));
-      return (it != to.end() && it->first == e) ? it : to.end();
-    };
-    Motion motion;
-    for (const auto& [e, u] : from) {
-      const Vec3 p = point(e, u);
-      double best = (V.row(t.edges(e, 0)) - V.row(t.edges(e, 1))).norm();
-      auto same = find(e);
-      if (same != to.end()) {
-        best = std::min(best, (point(e, same->second) - p).norm());
-      } else {
-        for (int k = 0; k < 2; ++k)
-          for (int f : t.vertex_faces[t.edges(e, k)])
-            for (int c = 0; c < 3; ++c) {
-              auto other = find(t.face_edges(f, c));
-              if (other != to.end()) best = std::min(best, (point(other->first, other->second) - p).norm());
-            }
-      }
-      motion.max = std::max(motion.max, best);
-      motion.mean += best / static_cast<double>(from.size());
-    }
-    return motion;
-  };
-  const Motion a = one_way(after, before), b = one_way(before, after);
-  return {std::max(a.max, b.max), std::max(a.mean, b.mean)};
 }
 
 }  // namespace
@@ -245,9 +195,9 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
   const auto flow_start = thread_seconds();
   std::vector<int> components_before;
   label_components(t, input_phases, components_before);
-  std::vector<std::pair<int, double>> previous_crossings = crossings(initial_curves);
-  int quiet_periods = 0, period_steps = 0;
-  double previous_motion = -1, previous_decrease = -1;
+  ConvergenceMonitor convergence(V, t, options.flow, initial_curves, curve_energy(initial_curves, F, g),
+                                 flow.mean_edge_length());
+  int period_steps = 0;
   double bare_seconds = 0, bare_overhead = 0;
   std::vector<int> vanished_at(num_phases, -1);  // step at which each phase was first seen empty
   report.reason = "step cap";
@@ -259,9 +209,7 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
     ++period_steps;
     if (period_steps < options.flow.reinit_interval && !flow.band_exhausted() && step < max_steps)
       continue;
-    // End of a period: convergence test (DESIGN.md note 11), progress, then Step 1 again. The crossings' motion is
-    // compared with the tolerance scaled by the period's duration, relative to reinit_interval steps of h^2, so
-    // the small explicit steps are not mistaken for convergence.
+    // End of a period: convergence test (convergence.h), progress, then Step 1 again.
     // The yardstick of a step's cost: one bare operator pass over this period's bands (excluded from the timings).
     if (options.measure_bare_product) {
       const auto bare_start = thread_seconds();
@@ -270,45 +218,8 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
     }
     const auto period_start = thread_seconds();
     const ZeroLevelSet current = extract();
-    const auto now_crossings = crossings(current);
-    const double h = flow.mean_edge_length();
-    const double duration = period_steps * flow.time_step() / (options.flow.reinit_interval * h * h);
-    const double scale = std::min(1.0, duration);
-    const Motion moved = crossing_motion(previous_crossings, now_crossings, V, t);
-    const double motion = moved.max;
     const double energy = curve_energy(current, F, g);
-    const double previous_energy =
-        report.energy_history.empty() ? curve_energy(initial_curves, F, g) : report.energy_history.back();
-    // A curve through a vertex may hop between that vertex's edges while J stays put: stationary J counts too.
-    // A front settling onto its stationary state moves less each period, geometrically: it is stationary too when
-    // the motion still to come, extrapolated from the last two periods (m r / (1 - r), r the ratio of their
-    // motions), is below the tolerance; so small steps on fine or graded meshes need not crawl the whole way.
-    const double tolerance = options.flow.convergence_tolerance * h;
-    const double decrease = previous_energy - energy;
-    auto settling = [](double now, double before, double limit) {
-      if (!(now >= 0) || !(before > 0)) return false;
-      const double r = now / before;
-      return r < 0.9 && now <= limit && now * r / (1 - r) <= limit;
-    };
-    // Reinitialisation and curves crossing vertices make J jitter by about 1e-4 J from period to period, so J
-    // counts as stationary when it stayed within kEnergyWindow of itself over the last periods.
-    double low = energy, high = energy;
-    for (size_t k = report.energy_history.size() >= 2 ? report.energy_history.size() - 2 : 0;
-         k < report.energy_history.size(); ++k) {
-      low = std::min(low, report.energy_history[k]);
-      high = std::max(high, report.energy_history[k]);
-    }
-    // J alone can stall while fronts still move (a loop sliding past a sphere's equator keeps its length), so the
-    // J window counts only when the crossings moved little on average (a few hop, most must not).
-    const bool quiet = motion < tolerance * scale ||
-                       (report.energy_history.size() >= 2 && moved.mean < tolerance * scale &&
-                        high - low <= kEnergyWindow * options.flow.convergence_tolerance * energy) ||
-                       settling(motion, previous_motion, tolerance) ||
-                       settling(decrease, previous_decrease, 0.01 * options.flow.convergence_tolerance * energy);
-    previous_motion = motion;
-    previous_decrease = decrease;
-    quiet_periods = quiet ? quiet_periods + 1 : 0;
-    previous_crossings = now_crossings;
+    const bool stationary = convergence.end_period(current, energy, period_steps * flow.time_step());
     report.energy_history.push_back(energy);
     for (int p = 0; p < num_phases; ++p)
       if (flow.phase_size(p) == 0 && vanished_at[p] < 0) vanished_at[p] = step;
@@ -316,7 +227,7 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
         !options.progress(static_cast<double>(step) / std::max(1, max_steps), current))
       throw Cancelled();
     period_steps = 0;
-    if (quiet_periods >= options.flow.convergence_periods) {
+    if (stationary) {
       report.converged = true;
       report.reason = "stationary";
       break;

@@ -36,7 +36,6 @@ struct SearchResult {
   std::vector<char> free_vertices;  // #V: inside some tube (the flow may move their phase); empty = no tube
   Vector fidelity_rate;             // #V lambda of the tube the vertex lies in (the largest), 0 outside
   int tubes = 0;                    // labelled boundaries searched
-  int faces_changed = 0;            // faces whose label the search changed
   int sweeps = 0;                   // passes over the boundaries until no face changed (at most kMaxSweeps)
 };
 

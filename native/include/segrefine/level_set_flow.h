@@ -154,8 +154,8 @@ class LevelSetFlow {
     // Semi-implicit weak: the face gradients and -M^-1 P^T diag(area) as matrices.
     SparseMatrix flux;
     // Rows the step evolves, faces it reads, and the normal speed per updated row of the area terms (nu g of the
-    // balloon plus the fidelity). In the explicit weak
-    // scheme a row where only this phase and a lower one meet is evolved by the lower one alone (`mirrored`).
+    // balloon plus the fidelity). In the explicit weak scheme a row where only this phase and a lower one meet is
+    // evolved by the lower one alone (`mirrored`), and a held row (FlowConstraints) is not evolved.
     std::vector<int> evolved;
     int active_faces = 0;
     Vector balloon_rate;

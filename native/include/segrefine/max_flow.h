@@ -26,13 +26,13 @@ class MinCut {
   };
   void add_arc_pair(int a, int b, double forward, double backward);
   bool levels();
-  double push(int v, double limit);
+  double augment();
 
   int nodes_;
   std::vector<double> source_, sink_;
   std::vector<Arc> arcs_;
   std::vector<std::vector<int>> out_;  // arc ids per node (terminals last)
-  std::vector<int> level_, next_;
+  std::vector<int> level_, next_, path_;
   std::vector<char> side_;
 };
 

@@ -79,6 +79,9 @@ struct FanWalk {
   std::vector<std::array<int, 2>> corners;  // scratch: face i runs v -> corners[i][0] -> corners[i][1] -> v
 };
 
+// Mean length of the edges of t (the scale "one ring" stands for in tolerances and widths).
+double mean_edge_length(const Vertices& V, const MeshTopology& t);
+
 // Vertices within k edge hops of the seeds (seeds included), sorted.
 std::vector<int> k_ring(const MeshTopology& topology, const std::vector<int>& seeds, int k);
 

@@ -62,7 +62,8 @@ struct RefineReport {
   bool converged = false;
   std::string reason;  // "stationary" (zero set stopped moving) or "step cap"
   // CPU seconds of the calling thread (cpu_clock.h): wall time on an idle machine, not inflated by other jobs.
-  double seconds_precompute = 0, seconds_search = 0, seconds_flow = 0, seconds_output = 0;  // search: part of precompute
+  // seconds_search (the boundary search) is part of seconds_precompute.
+  double seconds_precompute = 0, seconds_search = 0, seconds_flow = 0, seconds_output = 0;
   double seconds_steps = 0;         // parts of seconds_flow: flow steps, reinitialisations, and the end-of-period
   double seconds_reinitialise = 0;  // work (curve extraction, convergence test, energy, progress callback)
   double seconds_periods = 0;
