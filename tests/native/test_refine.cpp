@@ -220,7 +220,7 @@ TEST(Refine, SegmentVanishesCleanly) {
   RefineOptions options;
   options.criterion = Criterion::Constriction;
   options.flow.max_steps = 400;
-  options.search = {0, 0};  // the paper's pure flow shrinks the disc away (the default keeps it: DiscWithNoCreaseStays)
+  options.search = {0, 0};  // the paper's pure flow shrinks the disc away (the default keeps a core of every segment)
   const RefineResult r = refine(m.V, m.F, labels, options);
   EXPECT_TRUE(r.curves.curves.empty());
   EXPECT_EQ((r.face_labels.array() == 1).count(), 0);

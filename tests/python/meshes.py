@@ -139,8 +139,13 @@ def revolution(profile, around):
     V = np.array(V)
     top = len(V) - 1
     F = []
-    ring = lambda k: 1 + k * around + np.arange(around)
-    nxt = lambda a: np.roll(a, -1)
+
+    def ring(k):
+        return 1 + k * around + np.arange(around)
+
+    def nxt(a):  # each ring vertex's neighbour around the axis
+        return np.roll(a, -1)
+
     a = ring(0)
     F.extend(np.column_stack([np.zeros(around, int), nxt(a), a]))
     for k in range(len(rings) - 1):

@@ -55,8 +55,9 @@ def test_paper_divergence_fragments_the_same_circle():
 def test_automatic_steps_are_stable_on_distorted_meshes():
     # The automatic explicit step runs at 0.9 of its stability bound (with mass scaling for the stiffest 5% of
     # vertices): on strongly jittered and warped grids with a bumpy height and 3-6 Voronoi segments, both schemes
-    # keep every curve point finite, J never rises over a period by more than reinitialisation noise (1%), and J
-    # falls over the run.
+    # keep every curve point finite, J never rises from one period to the next by more than reinitialisation noise
+    # (1% for the paper's pure flow, 2.5% under the default energy, whose held vertices add their own jitter), and J
+    # falls over the run (energy_before is the input's J).
     for seed in range(4):
         rng = np.random.default_rng(seed)
         V, F = irregular_grid(40, rng, jitter=0.45, warp=2.0)
@@ -66,8 +67,6 @@ def test_automatic_steps_are_stable_on_distorted_meshes():
         labels = np.argmin(((centroids[:, None] - centres[None]) ** 2).sum(-1), axis=1).astype(np.int32)
         for scheme in ("explicit", "semi_implicit"):
             for energy_options, noise in (({"search_width": 0, "fidelity": 0}, 0.01), ({}, 0.025)):
-                # The paper's pure flow, then the default: fronts that reach the edge of their tube settle against
-                # its held vertices, which makes J jitter by up to 2% there (docs/design.md).
                 out = _segrefine.refine(V, F, labels, scheme=scheme, **energy_options)
                 report = out["report"]
                 assert all(np.isfinite(c["points"]).all() for c in out["curves"])
