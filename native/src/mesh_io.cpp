@@ -2,6 +2,7 @@
 #include "segrefine/mesh_io.h"
 
 #include <CGAL/IO/polygon_soup_io.h>
+#include <CGAL/assertions_behaviour.h>
 #include <CGAL/Simple_cartesian.h>
 
 #include <algorithm>
@@ -12,8 +13,13 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <limits>
+#include <mutex>
+#include <sstream>
 #include <stdexcept>
+
+#include "segrefine/mesh_file_check.h"
 
 namespace segrefine {
 namespace {
@@ -46,6 +52,56 @@ void require_nonempty_file(const std::string& path) {
   if (in.tellg() <= 0) fail(path, "file is empty");
 }
 
+// While alive, what CGAL's readers print (std::cout, std::cerr, std::clog; its error handlers) is kept here instead
+// of reaching the terminal: the command line's reason stays one line, and the text joins the reason when CGAL
+// fails. The streams are process-wide, so readers take turns.
+class CapturedOutput {
+ public:
+  CapturedOutput()
+      : lock_(mutex()),
+        out_(std::cout.rdbuf(text_.rdbuf())),
+        err_(std::cerr.rdbuf(text_.rdbuf())),
+        log_(std::clog.rdbuf(text_.rdbuf())),
+        error_handler_(CGAL::set_error_handler(silent)),
+        warning_handler_(CGAL::set_warning_handler(silent)) {}
+  ~CapturedOutput() {
+    std::cout.rdbuf(out_);
+    std::cerr.rdbuf(err_);
+    std::clog.rdbuf(log_);
+    CGAL::set_error_handler(error_handler_);
+    CGAL::set_warning_handler(warning_handler_);
+  }
+  CapturedOutput(const CapturedOutput&) = delete;
+  CapturedOutput& operator=(const CapturedOutput&) = delete;
+
+  // The captured lines joined by "; ", without blank ones.
+  std::string joined() const {
+    std::istringstream lines(text_.str());
+    std::string line, out;
+    while (std::getline(lines, line)) {
+      const auto first = line.find_first_not_of(" \t\r");
+      if (first == std::string::npos) continue;
+      out += (out.empty() ? "" : "; ") + line.substr(first, line.find_last_not_of(" \t\r") - first + 1);
+    }
+    return out;
+  }
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  static void silent(const char*, const char*, const char*, int, const char*) {}
+
+  std::lock_guard<std::mutex> lock_;
+  std::ostringstream text_;
+  std::streambuf* out_;
+  std::streambuf* err_;
+  std::streambuf* log_;
+  CGAL::Failure_function error_handler_;
+  CGAL::Failure_function warning_handler_;
+};
+
 std::string trim(const std::string& s) {
   const auto first = s.find_first_not_of(" \t\r\n");
   if (first == std::string::npos) return "";
@@ -60,10 +116,15 @@ void read_mesh(const std::string& path, Vertices& V, Faces& F) {
   if (ext != "off" && ext != "obj" && ext != "ply")
     fail(path, "unsupported mesh format '" + ext + "' (expected .off, .obj or .ply)");
 
+  // CGAL trusts the file's counts and crashes on some malformed headers: the whole file is checked first.
+  const MeshFileCounts listed = check_mesh_file(path, ext);
+
   std::vector<Point> points;
   std::vector<std::vector<std::size_t>> polygons;
   bool ok = false;
+  std::string printed;
   try {
+    CapturedOutput captured;
     // CGAL dispatches on the extension in lower case only.
     if (ext == "off")
       ok = CGAL::IO::read_OFF(path, points, polygons);
@@ -71,11 +132,21 @@ void read_mesh(const std::string& path, Vertices& V, Faces& F) {
       ok = CGAL::IO::read_OBJ(path, points, polygons);
     else
       ok = CGAL::IO::read_PLY(path, points, polygons);
+    printed = captured.joined();
   } catch (const std::exception& e) {
     fail(path, std::string("not a readable .") + ext + " file (" + e.what() + ")");
   }
-  if (!ok) fail(path, "not a readable ." + ext + " file");
+  if (!ok) fail(path, "not a readable ." + ext + " file" + (printed.empty() ? "" : " (CGAL: " + printed + ")"));
   if (polygons.empty()) fail(path, "mesh has no faces");
+  std::size_t corners = 0;
+  for (const auto& polygon : polygons) corners += polygon.size();
+  if (static_cast<long long>(points.size()) != listed.vertices ||
+      static_cast<long long>(polygons.size()) != listed.polygons || static_cast<long long>(corners) != listed.corners)
+    fail(path, "CGAL's reader read " + std::to_string(points.size()) + " vertices, " +
+                   std::to_string(polygons.size()) + " faces and " + std::to_string(corners) +
+                   " corners where the file lists " + std::to_string(listed.vertices) + ", " +
+                   std::to_string(listed.polygons) + " and " + std::to_string(listed.corners) +
+                   (ext == "obj" ? " (OBJ corners separated by tabs?)" : ""));
 
   std::size_t triangle_count = 0;
   for (std::size_t p = 0; p < polygons.size(); ++p) {

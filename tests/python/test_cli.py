@@ -150,7 +150,7 @@ def test_evaluate_bad_mesh_and_options(mesh_files):
     assert_bad_input(run("evaluate", d / "empty.off", "--labels", good, "--truth", good), "empty.off: file is empty")
     (d / "junk.off").write_text("this is not a mesh\n")
     assert_bad_input(run("evaluate", d / "junk.off", "--labels", good, "--truth", good),
-                     "junk.off: not a readable .off file")
+                     "junk.off:1: not an OFF file: it starts with 'this'")
     (d / "m.stl").write_text("solid\n")
     assert_bad_input(run("evaluate", d / "m.stl", "--labels", good, "--truth", good), "unsupported mesh format 'stl'")
     assert_bad_input(run("evaluate", d / "m.off", "--labels", good, "--truth", good, "--colour", "red"),
@@ -177,7 +177,7 @@ def test_segment_bad_input(mesh_files):
     d, V, F = mesh_files
     assert_bad_input(run("segment", d / "m.off", "--segments", "many", "--out", d / "x.seg"),
                      "--segments: 'many' is not an integer")
-    assert_bad_input(run("segment", d / "m.off", "--segments", 0, "--out", d / "x.seg"), "at least 1")
+    assert_bad_input(run("segment", d / "m.off", "--segments", 0, "--out", d / "x.seg"), "--segments: must lie in [1, 50]")
     assert_bad_input(run("segment", d / "m.off", "--smoothing", 1.5, "--out", d / "x.seg"), "--smoothing")
     assert_bad_input(run("segment", d / "m.off", "--out"), "--out needs a value")
     assert_bad_input(run("segment", d / "m.off"), "missing --out")
@@ -205,7 +205,7 @@ def test_read_mesh_formats_agree(tmp_path):
         np.testing.assert_array_equal(V, corners, err_msg=name)
         np.testing.assert_array_equal(F, fans, err_msg=name)
     (tmp_path / "line.off").write_text("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n")
-    with pytest.raises(ValueError, match="line.off: face 0 has 2 corners"):
+    with pytest.raises(ValueError, match="line.off:6: face 0 has 2 corners"):
         _segrefine.read_mesh(str(tmp_path / "line.off"))
     with pytest.raises(ValueError, match="nothing.ply: cannot open for reading"):
         _segrefine.read_mesh(str(tmp_path / "nothing.ply"))
@@ -216,7 +216,7 @@ def test_module_entry_points_validate(mesh_files):
     labels = np.zeros(len(F), dtype=np.int32)
     with pytest.raises(ValueError, match=r"truth must have shape"):
         _segrefine.evaluate_segmentation(V, F, labels, labels[:-1])
-    with pytest.raises(ValueError, match="clusters must be at least 1"):
+    with pytest.raises(ValueError, match=r"clusters must lie in \[1, 50\], got 0"):
         _segrefine.segment_sdf(V, F, clusters=0)
     scores = _segrefine.evaluate_segmentation(V, F, labels, labels)
     assert set(scores) == METRICS | {"CD_defined"} and scores["CD_defined"] is False

@@ -12,8 +12,10 @@ namespace segrefine {
 // Reads a mesh with CGAL's polygon soup readers; the format comes from the extension (.off, .obj, .ply, any case).
 // V  #V by 3 positions as stored; F  #F by 3 0-based vertex ids, in file order. A polygon with k > 3 corners
 // becomes the k - 2 triangles of a fan around its first corner (so face ids shift after it: the .seg of such a
-// mesh must count triangles). Rejected: unreadable or unparsable files, unknown extensions, no faces, polygons with
-// fewer than 3 corners, out-of-range indices. Geometry is not validated here (see build_topology).
+// mesh must count triangles). The file is checked before CGAL reads it (check_mesh_file: counts the file cannot
+// hold, malformed headers, non-integer or out-of-range indices, non-finite coordinates, data beyond the header's
+// counts); what CGAL prints while reading is captured and joins the reason when it fails. Rejected as well:
+// unknown extensions, no faces. Geometry beyond finite coordinates is not validated here (see build_topology).
 void read_mesh(const std::string& path, Vertices& V, Faces& F);
 
 // Reads a Princeton .seg file: one integer label per line, one line per face, in face order. Labels are >= 0, or
