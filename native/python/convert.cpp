@@ -18,9 +18,64 @@ void require_n_by_3(const py::array& a, const char* name) {
     throw std::invalid_argument(std::string(name) + " must have shape (n, 3), got " + shape_of(a));
 }
 
+std::string type_name(const py::handle& value) { return py::str(py::type::handle_of(value).attr("__name__")); }
+
+// The value's type and a short repr: "str 'x'".
+std::string describe(const py::handle& value) {
+  std::string text = py::repr(value);
+  if (text.size() > 40) text = text.substr(0, 37) + "...";
+  return type_name(value) + " " + text;
+}
+
+// An ndarray as it is, anything else through numpy.asarray (object arrays, from ragged lists or None, refused).
+py::array as_array(const py::handle& value, const char* name) {
+  py::object converted;
+  if (py::isinstance<py::array>(value)) {
+    converted = py::reinterpret_borrow<py::object>(value);
+  } else {
+    try {
+      converted = py::module_::import("numpy").attr("asarray")(value);
+    } catch (const py::error_already_set&) {
+      converted = py::none();  // numpy refuses ragged lists
+    }
+  }
+  if (!py::isinstance<py::array>(converted) || std::string("OUSV").find(py::array(converted).dtype().kind()) !=
+                                                   std::string::npos)
+    throw std::invalid_argument(std::string(name) + " must be a numeric array, got " + describe(value));
+  return py::reinterpret_borrow<py::array>(converted);
+}
+
 }  // namespace
 
-Vertices to_vertices(const py::array& V) {
+int to_int_option(const py::handle& value, const char* name) {
+  if (PyBool_Check(value.ptr()) || !PyIndex_Check(value.ptr()))
+    throw std::invalid_argument(std::string(name) + " must be an integer, got " + describe(value));
+  const long long x = PyLong_AsLongLong(py::reinterpret_steal<py::object>(PyNumber_Index(value.ptr())).ptr());
+  if (PyErr_Occurred() || x < INT32_MIN || x > INT32_MAX) {
+    PyErr_Clear();
+    throw std::invalid_argument(std::string(name) + " = " + std::string(py::repr(value)) + " is out of range");
+  }
+  return static_cast<int>(x);
+}
+
+double to_double_option(const py::handle& value, const char* name) {
+  PyObject* object = value.ptr();
+  if (!PyBool_Check(object) && !PyUnicode_Check(object) && !PyBytes_Check(object)) {
+    const double x = PyFloat_AsDouble(object);
+    if (!(x == -1.0 && PyErr_Occurred())) return x;
+    PyErr_Clear();
+  }
+  throw std::invalid_argument(std::string(name) + " must be a number, got " + describe(value));
+}
+
+void refuse_unknown_keywords(const py::kwargs& extra, const char* function, const char* known) {
+  for (const auto& item : extra)
+    throw std::invalid_argument(std::string(function) + "() has no option '" + std::string(py::str(item.first)) +
+                                "' (its options: " + known + ")");
+}
+
+Vertices to_vertices(const py::handle& value) {
+  const py::array V = as_array(value, "V");
   require_n_by_3(V, "V");
   if (!py::isinstance<py::array_t<double>>(V))
     throw std::invalid_argument("V must be float64, got " + std::string(py::str(V.dtype())));
@@ -30,7 +85,8 @@ Vertices to_vertices(const py::array& V) {
   return out;
 }
 
-Faces to_faces(const py::array& F) {
+Faces to_faces(const py::handle& value) {
+  const py::array F = as_array(value, "F");
   require_n_by_3(F, "F");
   Faces out(F.shape(0), 3);
   if (py::isinstance<py::array_t<std::int32_t>>(F)) {
@@ -51,7 +107,8 @@ Faces to_faces(const py::array& F) {
   return out;
 }
 
-IntVector to_int_vector(const py::array& a, const char* name, py::ssize_t expected_size) {
+IntVector to_int_vector(const py::handle& value, const char* name, py::ssize_t expected_size) {
+  const py::array a = as_array(value, name);
   if (a.ndim() != 1 || a.shape(0) != expected_size)
     throw std::invalid_argument(std::string(name) + " must have shape (" + std::to_string(expected_size) + ",), got " +
                                 shape_of(a));

@@ -40,17 +40,36 @@ Colours srgb_to_lab(const Colours& srgb) {
 }
 
 Colours corner_to_vertex_colours(const Faces& F, const Vertices& V, const Colours& corner_colours, int num_vertices) {
-  Colours sum = Colours::Zero(num_vertices, 3);
-  Vector weight = Vector::Zero(num_vertices);
+  // Callers convert colours before the mesh is validated (build_topology): check what is read here first.
+  if (num_vertices < 0 || num_vertices > V.rows())
+    throw std::invalid_argument("corner colours: " + std::to_string(num_vertices) + " vertices asked for, V has " +
+                                std::to_string(V.rows()));
+  check_colours(corner_colours, 3 * F.rows(), "corner colours");
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int v = F(f, k);
+      if (v < 0 || v >= num_vertices)
+        throw std::invalid_argument("face " + std::to_string(f) + " refers to vertex " + std::to_string(v) +
+                                    " (the mesh has " + std::to_string(num_vertices) + ")");
+      if (!V.row(v).allFinite())
+        throw std::invalid_argument("vertex " + std::to_string(v) + " has a non-finite coordinate");
+    }
+  Colours sum = Colours::Zero(num_vertices, 3), plain = Colours::Zero(num_vertices, 3);
+  Vector weight = Vector::Zero(num_vertices), corners = Vector::Zero(num_vertices);
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     const Vec3 a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
     const double area = (b - a).cross(c - a).norm();
     for (int k = 0; k < 3; ++k) {
       sum.row(F(f, k)) += area * corner_colours.row(3 * f + k);
       weight(F(f, k)) += area;
+      plain.row(F(f, k)) += corner_colours.row(3 * f + k);
+      corners(F(f, k)) += 1;
     }
   }
-  for (int v = 0; v < num_vertices; ++v) sum.row(v) /= weight(v);
+  // Where every face around a vertex has zero area, its corners count alike; a vertex of no face stays black.
+  for (int v = 0; v < num_vertices; ++v)
+    if (weight(v) > 0) sum.row(v) /= weight(v);
+    else if (corners(v) > 0) sum.row(v) = plain.row(v) / corners(v);
   return sum;
 }
 

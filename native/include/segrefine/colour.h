@@ -18,7 +18,11 @@ Colours srgb_to_lab(const Colours& srgb);
 // Blender's scene-linear RGB to gamma-encoded sRGB (the IEC 61966-2-1 transfer curve), rows are colours.
 Colours linear_to_srgb(const Colours& linear);
 
-// Per-corner colours averaged to vertices with the corner's face area as weight (the face's share of the vertex).
+// Per-corner colours averaged to vertices with the corner's face area as weight (the face's share of the vertex);
+// a vertex whose faces all have zero area takes the plain mean of its corners, a vertex of no face (0, 0, 0).
+// Checks what it reads before reading it (it may run before the mesh is validated) and throws
+// std::invalid_argument for corner colours that are not 3 #F rows in [0, 1], a face index outside
+// [0, num_vertices), num_vertices above #V, or a non-finite coordinate of a vertex that a face uses.
 Colours corner_to_vertex_colours(const Faces& F, const Vertices& V, const Colours& corner_colours, int num_vertices);
 
 struct ColourOptions {
