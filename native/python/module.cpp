@@ -7,6 +7,7 @@ namespace segrefine::python {
 void bind_operators(py::module_& m);
 void bind_io(py::module_& m);
 void bind_refine(py::module_& m);
+void bind_cut(py::module_& m);
 }
 
 PYBIND11_MODULE(_segrefine, m) {
@@ -16,4 +17,5 @@ PYBIND11_MODULE(_segrefine, m) {
   segrefine::python::bind_operators(m);
   segrefine::python::bind_io(m);
   segrefine::python::bind_refine(m);
+  segrefine::python::bind_cut(m);
 }

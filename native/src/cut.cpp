@@ -448,10 +448,16 @@ CutResult cut_mesh(const Vertices& V, const Faces& F, const std::vector<Curve>& 
   }
 
   // A region's label is that of its input vertices off the curves; regions without one take it across a curve.
+  // A vertex a curve point was snapped to does not vote even if its pieces collapsed: the segment it carried was
+  // thinner than the tolerance and vanished.
+  std::vector<char> on_curve(n, 0);
+  for (int v = 0; v < n; ++v) on_curve[v] = degree[v] > 0;
+  for (size_t p = 0; p < places.size(); ++p)
+    if (node_of[p] < n) on_curve[node_of[p]] = 1;
   std::vector<int> region_label(num_faces, INT_MIN), region_witness(num_faces, -1);
   for (int f = 0; f < num_faces; ++f)
     for (int v : faces[f]) {
-      if (v >= n || degree[v] > 0) continue;
+      if (v >= n || on_curve[v]) continue;
       const int r = regions.find(f);
       if (region_label[r] == INT_MIN) {
         region_label[r] = vertex_labels[v], region_witness[r] = v;

@@ -77,8 +77,9 @@ struct CutResult {
 // The regions between curves are the connected sets of new faces not separated by a curve edge; a region's label is
 // the label of the input vertices inside it (not on a curve). With refine's output this is the refined level set's
 // partition: a face piece lies where that label's phase is smallest, and the parts' areas are that level set's
-// segment areas (up to snapping). Curve pieces that bound nothing after snapping (a slit left where a sliver
-// collapsed) are dropped.
+// segment areas (up to snapping). A region thinner than the tolerance collapses: its pieces vanish (a slit left
+// where a sliver collapsed is dropped, and a vertex a curve point was snapped to does not vote), so a segment that
+// only covered such slivers (e.g. a vertex whose level set region is a point) is absent from the result.
 // Throws std::invalid_argument for invalid meshes, labels, points (edge or face out of range, t outside [0, 1],
 // barycentric coordinates that are not a point of the face), consecutive points on no common face, curves that cross
 // inside a face or end inside the mesh, and curves that do not separate the labels (two vertices of different labels
