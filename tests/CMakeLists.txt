@@ -13,6 +13,11 @@ add_test(NAME python_tests
   COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
 set_tests_properties(python_tests PROPERTIES
   ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}:${PROJECT_BINARY_DIR}/addon;SEGREFINE_BUILD=${PROJECT_BINARY_DIR}")
+# The bad-input suite alone (python_tests runs it too): ctest -R bad_input.
+add_test(NAME python_bad_input_tests
+  COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_bad_input.py)
+set_tests_properties(python_bad_input_tests PROPERTIES
+  ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}:${PROJECT_BINARY_DIR}/addon;SEGREFINE_BUILD=${PROJECT_BINARY_DIR}")
 
 # Tier 3: pytest inside blender -b, on the staged add-on.
 add_test(NAME blender_tests

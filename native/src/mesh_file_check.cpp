@@ -1,5 +1,6 @@
 #include "segrefine/mesh_file_check.h"
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cmath>
@@ -7,7 +8,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
-#include <iterator>
 #include <limits>
 #include <stdexcept>
 #include <string_view>
@@ -63,7 +63,12 @@ bool parse_finite(std::string_view token, double& value) {
 std::string read_whole_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, "cannot open for reading (" + std::string(std::strerror(errno)) + ")");
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  in.seekg(0, std::ios::end);
+  std::string text(static_cast<std::size_t>(std::max<std::streamoff>(in.tellg(), 0)), '\0');
+  in.seekg(0);
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  if (!in) fail(path, "read failed (" + std::string(std::strerror(errno)) + ")");
+  return text;
 }
 
 // The non-empty lines of a text, split into tokens, with '#' comments removed (OFF and OBJ).
@@ -106,20 +111,22 @@ void require_vertex_id(const std::string& path, long line, long long face, std::
   if (!parse_integer(token, id))
     fail_at(path, line, "face " + std::to_string(face) + ": corner " + quoted(token) + " is not a vertex index");
   if (id < 0 || id >= vertices)
-    fail_at(path, line, "face " + std::to_string(face) + " refers to vertex " + std::to_string(id) +
-                            " but the file has " + std::to_string(vertices) + " vertices");
+    fail_at(path, line,
+            "face " + std::to_string(face) + " refers to vertex " + std::to_string(id) + " but the file has " +
+                std::to_string(vertices) + " vertices");
 }
 
 void require_coordinates(const std::string& path, long line, long long vertex, const std::vector<std::string_view>& t,
                          std::size_t first, std::size_t count) {
   if (t.size() < first + count)
-    fail_at(path, line, "vertex " + std::to_string(vertex) + " has " + std::to_string(t.size() - first) +
-                            " coordinates (" + std::to_string(count) + " expected)");
+    fail_at(path, line,
+            "vertex " + std::to_string(vertex) + " has " + std::to_string(t.size() - first) + " coordinates (" +
+                std::to_string(count) + " expected)");
   double value = 0;
   for (std::size_t c = first; c < first + count; ++c)
     if (!parse_finite(t[c], value))
-      fail_at(path, line, "vertex " + std::to_string(vertex) + ": coordinate " + quoted(t[c]) +
-                              " is not a finite number");
+      fail_at(path, line,
+              "vertex " + std::to_string(vertex) + ": coordinate " + quoted(t[c]) + " is not a finite number");
 }
 
 MeshFileCounts check_off(const std::string& path, std::string_view text) {
@@ -159,15 +166,15 @@ MeshFileCounts check_off(const std::string& path, std::string_view text) {
   const long long capacity = lines.bytes_left() + 1;
   if (vertices > capacity / kMinVertexBytes || faces > capacity / kMinFaceBytes ||
       vertices * kMinVertexBytes + faces * kMinFaceBytes > capacity)
-    fail_at(path, lines.number(), "the header's " + std::to_string(vertices) + " vertices and " +
-                                      std::to_string(faces) + " faces cannot fit in the " + std::to_string(lines.bytes_left()) +
-                                      " bytes that follow it");
+    fail_at(path, lines.number(),
+            "the header's " + std::to_string(vertices) + " vertices and " + std::to_string(faces) +
+                " faces cannot fit in the " + std::to_string(lines.bytes_left()) + " bytes that follow it");
 
   const std::size_t dimension = homogeneous ? 4 : 3;
   for (long long v = 0; v < vertices; ++v) {
     if (!lines.next(t))
-      fail_at(path, lines.number(), "file ends after " + std::to_string(v) + " of the header's " +
-                                        std::to_string(vertices) + " vertices");
+      fail_at(path, lines.number(),
+              "file ends after " + std::to_string(v) + " of the header's " + std::to_string(vertices) + " vertices");
     require_coordinates(path, lines.number(), v, t, 0, dimension);
     if (homogeneous && std::strtod(std::string(t[3]).c_str(), nullptr) == 0)
       fail_at(path, lines.number(), "vertex " + std::to_string(v) + " has the homogeneous coordinate 0");
@@ -175,35 +182,37 @@ MeshFileCounts check_off(const std::string& path, std::string_view text) {
   MeshFileCounts counted{vertices, faces, 0};
   for (long long f = 0; f < faces; ++f) {
     if (!lines.next(t))
-      fail_at(path, lines.number(), "file ends after " + std::to_string(f) + " of the header's " +
-                                        std::to_string(faces) + " faces");
+      fail_at(path, lines.number(),
+              "file ends after " + std::to_string(f) + " of the header's " + std::to_string(faces) + " faces");
     long long corners = 0;
     if (!parse_integer(t[0], corners))
-      fail_at(path, lines.number(), "face " + std::to_string(f) + ": corner count " + quoted(t[0]) +
-                                        " is not an integer");
+      fail_at(path, lines.number(),
+              "face " + std::to_string(f) + ": corner count " + quoted(t[0]) + " is not an integer");
     if (corners < 3)
-      fail_at(path, lines.number(), "face " + std::to_string(f) + " has " + std::to_string(corners) +
-                                        " corners (at least 3)");
+      fail_at(path, lines.number(),
+              "face " + std::to_string(f) + " has " + std::to_string(corners) + " corners (at least 3)");
     if (corners > static_cast<long long>(t.size()) - 1)
-      fail_at(path, lines.number(), "face " + std::to_string(f) + " claims " + std::to_string(corners) +
-                                        " corners but its line lists " + std::to_string(t.size() - 1));
+      fail_at(path, lines.number(),
+              "face " + std::to_string(f) + " claims " + std::to_string(corners) + " corners but its line lists " +
+                  std::to_string(t.size() - 1));
     for (long long k = 1; k <= corners; ++k) require_vertex_id(path, lines.number(), f, t[k], vertices);
     counted.corners += corners;
   }
   if (lines.next(t))
-    fail_at(path, lines.number(), "the file goes on after the header's " + std::to_string(vertices) + " vertices and " +
-                                      std::to_string(faces) + " faces (a wrong count in the header?)");
+    fail_at(path, lines.number(),
+            "the file goes on after the header's " + std::to_string(vertices) + " vertices and " +
+                std::to_string(faces) + " faces (a wrong count in the header?)");
   return counted;
 }
 
 // OBJ statements CGAL's reader accepts and ignores.
 bool ignored_obj_statement(std::string_view s) {
   static const char* const names[] = {
-      "vt",       "vn",   "vp",    "bevel", "lod",   "ctech",  "c_interp", "usemap", "usemtl", "stech",
-      "d_interp", "mtllib", "shadow_obj", "trace_obj", "o", "g", "s", "p", "cstype", "deg", "step", "bmat",
-      "con",      "curv", "curv2", "surf",  "parm",  "trim",   "hole",     "scrv",   "sp",     "end",
-      "surf_1",   "q0_1", "q1_1",  "curv2d_1", "surf_2", "q0_2", "q1_2", "curv2d_2", "bsp", "bzp", "cdc", "cdp",
-      "res"};
+      "vt",     "vn",       "vp",     "bevel",      "lod",       "ctech",  "c_interp", "usemap", "usemtl",
+      "stech",  "d_interp", "mtllib", "shadow_obj", "trace_obj", "o",      "g",        "s",      "p",
+      "cstype", "deg",      "step",   "bmat",       "con",       "curv",   "curv2",    "surf",   "parm",
+      "trim",   "hole",     "scrv",   "sp",         "end",       "surf_1", "q0_1",     "q1_1",   "curv2d_1",
+      "surf_2", "q0_2",     "q1_2",   "curv2d_2",   "bsp",       "bzp",    "cdc",      "cdp",    "res"};
   for (const char* name : names)
     if (s == name) return true;
   return false;
@@ -222,19 +231,21 @@ MeshFileCounts check_obj(const std::string& path, std::string_view text) {
     } else if (t[0] == "f") {
       const long long face = counted.polygons;
       if (t.size() < 4)
-        fail_at(path, lines.number(), "face " + std::to_string(face) + " has " + std::to_string(t.size() - 1) +
-                                          " corners (at least 3)");
+        fail_at(path, lines.number(),
+                "face " + std::to_string(face) + " has " + std::to_string(t.size() - 1) + " corners (at least 3)");
       for (std::size_t k = 1; k < t.size(); ++k) {
         // i, i/t, i//n or i/t/n: CGAL reads the vertex id i.
         const std::string_view id_token = t[k].substr(0, t[k].find('/'));
         long long id = 0;
         if (!parse_integer(id_token, id))
-          fail_at(path, lines.number(), "face " + std::to_string(face) + ": corner " + quoted(t[k]) +
-                                            " is not a vertex index");
-        if (id == 0) fail_at(path, lines.number(), "face " + std::to_string(face) + ": vertex id 0 (OBJ counts from 1)");
+          fail_at(path, lines.number(),
+                  "face " + std::to_string(face) + ": corner " + quoted(t[k]) + " is not a vertex index");
+        if (id == 0)
+          fail_at(path, lines.number(), "face " + std::to_string(face) + ": vertex id 0 (OBJ counts from 1)");
         if (id < 0 && counted.vertices + id < 0)
-          fail_at(path, lines.number(), "face " + std::to_string(face) + ": relative vertex id " +
-                                            std::to_string(id) + " goes before the first vertex");
+          fail_at(path, lines.number(),
+                  "face " + std::to_string(face) + ": relative vertex id " + std::to_string(id) +
+                      " goes before the first vertex");
         if (id > largest_id) largest_id = id, largest_face = face, largest_line = lines.number();
       }
       counted.corners += static_cast<long long>(t.size()) - 1;
@@ -244,9 +255,9 @@ MeshFileCounts check_obj(const std::string& path, std::string_view text) {
     }
   }
   if (largest_id > counted.vertices)
-    fail_at(path, largest_line, "face " + std::to_string(largest_face) + " refers to vertex " +
-                                    std::to_string(largest_id) + " but the file has " +
-                                    std::to_string(counted.vertices) + " vertices");
+    fail_at(path, largest_line,
+            "face " + std::to_string(largest_face) + " refers to vertex " + std::to_string(largest_id) +
+                " but the file has " + std::to_string(counted.vertices) + " vertices");
   return counted;
 }
 
@@ -260,9 +271,9 @@ struct PlyType {
   bool is_signed;
 };
 
-constexpr PlyType kPlyTypes[] = {{"char", "int8", 1, true, true},     {"uchar", "uint8", 1, true, false},
-                                 {"short", "int16", 2, true, true},   {"ushort", "uint16", 2, true, false},
-                                 {"int", "int32", 4, true, true},     {"uint", "uint32", 4, true, false},
+constexpr PlyType kPlyTypes[] = {{"char", "int8", 1, true, true},      {"uchar", "uint8", 1, true, false},
+                                 {"short", "int16", 2, true, true},    {"ushort", "uint16", 2, true, false},
+                                 {"int", "int32", 4, true, true},      {"uint", "uint32", 4, true, false},
                                  {"float", "float32", 4, false, true}, {"double", "float64", 8, false, true}};
 
 const PlyType* find_ply_type(std::string_view name) {
@@ -352,7 +363,8 @@ class PlyBody {
     if (little_host != (format_ == PlyFormat::LittleEndian))
       for (int i = 0; i < type.bytes / 2; ++i) std::swap(bytes[i], bytes[type.bytes - 1 - i]);
     switch (type.bytes) {
-      case 1: return type.is_signed ? double(std::int8_t(bytes[0])) : double(bytes[0]);
+      case 1:
+        return type.is_signed ? double(std::int8_t(bytes[0])) : double(bytes[0]);
       case 2: {
         std::uint16_t u;
         std::memcpy(&u, bytes, 2);
@@ -408,10 +420,14 @@ MeshFileCounts check_ply(const std::string& path, std::string_view text) {
     }
     if (line == 2) {
       if (t.size() != 3 || t[0] != "format") fail_at(path, line, "the second line must be 'format <type> 1.0'");
-      if (t[1] == "ascii") format = PlyFormat::Ascii;
-      else if (t[1] == "binary_little_endian") format = PlyFormat::LittleEndian;
-      else if (t[1] == "binary_big_endian") format = PlyFormat::BigEndian;
-      else fail_at(path, line, "unknown PLY format " + quoted(t[1]));
+      if (t[1] == "ascii")
+        format = PlyFormat::Ascii;
+      else if (t[1] == "binary_little_endian")
+        format = PlyFormat::LittleEndian;
+      else if (t[1] == "binary_big_endian")
+        format = PlyFormat::BigEndian;
+      else
+        fail_at(path, line, "unknown PLY format " + quoted(t[1]));
       continue;
     }
     if (t.empty()) fail_at(path, line, "empty line in the PLY header");
@@ -460,7 +476,8 @@ MeshFileCounts check_ply(const std::string& path, std::string_view text) {
   if (!vertex_element) fail(path, "the PLY header has no vertex element");
   for (const char* axis : {"x", "y", "z"}) {
     bool found = false;
-    for (const PlyProperty& property : vertex_element->properties) found |= !property.count_type && property.name == axis;
+    for (const PlyProperty& property : vertex_element->properties)
+      found |= !property.count_type && property.name == axis;
     if (!found) fail(path, std::string("the PLY vertex element has no property ") + axis);
   }
   if (!face_element) fail(path, "mesh has no faces (the PLY header has no face element)");
@@ -478,7 +495,8 @@ MeshFileCounts check_ply(const std::string& path, std::string_view text) {
       per_item += format == PlyFormat::Ascii ? kMinAsciiValueBytes
                                              : (property.count_type ? property.count_type : property.type)->bytes;
     if (per_item == 0 && element.count > 0)
-      fail(path, "the PLY element " + element.name + " has " + std::to_string(element.count) + " entries but no properties");
+      fail(path,
+           "the PLY element " + element.name + " has " + std::to_string(element.count) + " entries but no properties");
     if (element.count > (body.bytes_left() + 1 - needed) / per_item)
       fail(path, "the PLY header's " + std::to_string(element.count) + " " + element.name +
                      " elements cannot fit in the " + std::to_string(body.bytes_left()) + " bytes after the header");

@@ -6,7 +6,6 @@
 #include <CGAL/mesh_segmentation.h>
 
 #include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -21,7 +20,8 @@ using Mesh = CGAL::Surface_mesh<Kernel::Point_3>;
 
 void check_geometry(const Vertices& V, const Faces& F) {
   for (Eigen::Index i = 0; i < V.rows(); ++i)
-    if (!V.row(i).allFinite()) throw std::invalid_argument("vertex " + std::to_string(i) + " has a non-finite coordinate");
+    if (!V.row(i).allFinite())
+      throw std::invalid_argument("vertex " + std::to_string(i) + " has a non-finite coordinate");
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     for (int k = 0; k < 3; ++k)
       if (F(f, k) < 0 || F(f, k) >= V.rows())
@@ -29,7 +29,8 @@ void check_geometry(const Vertices& V, const Faces& F) {
                                     " (the mesh has " + std::to_string(V.rows()) + ")");
     const Vec3 a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
     if (!((b - a).cross(c - a).norm() > 0))
-      throw std::invalid_argument("face " + std::to_string(f) + " has zero area (the shape diameter function casts "
+      throw std::invalid_argument("face " + std::to_string(f) +
+                                  " has zero area (the shape diameter function casts "
                                   "rays along face normals)");
   }
 }
