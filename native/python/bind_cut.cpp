@@ -93,7 +93,8 @@ void bind_cut(py::module_& m) {
         std::vector<py::ssize_t> vertex_shape, corner_shape;
         Eigen::MatrixXd vertex_values, corner_values;
         if (!vertex_data.is_none()) vertex_values = to_values(vertex_data, "vertex_data", v.rows(), 1, vertex_shape);
-        if (!corner_data.is_none()) corner_values = to_values(corner_data, "corner_data", 3 * f.rows(), 2, corner_shape);
+        if (!corner_data.is_none())
+          corner_values = to_values(corner_data, "corner_data", 3 * f.rows(), 2, corner_shape);
         CutOptions options;
         options.snap_tolerance = snap_tolerance;
         CutResult cut;

@@ -116,9 +116,12 @@ bool node_in_face(const Node& node, int f, const Faces& F, const MeshTopology& t
 // The piece between two nodes: along their common edge, else inside their common face; -1, -1 if there is none.
 std::pair<int, int> piece_support(const Node& a, const Node& b, int ia, int ib, const Faces& F, const MeshTopology& t) {
   int edge = -1;
-  if (a.kind == VertexOrigin::Edge) edge = a.index;
-  else if (b.kind == VertexOrigin::Edge) edge = b.index;
-  else if (a.kind == VertexOrigin::Vertex && b.kind == VertexOrigin::Vertex) edge = t.edge_between(ia, ib);
+  if (a.kind == VertexOrigin::Edge)
+    edge = a.index;
+  else if (b.kind == VertexOrigin::Edge)
+    edge = b.index;
+  else if (a.kind == VertexOrigin::Vertex && b.kind == VertexOrigin::Vertex)
+    edge = t.edge_between(ia, ib);
   if (edge >= 0 && node_on_edge(a, edge, t) && node_on_edge(b, edge, t)) return {-1, edge};
   auto try_faces = [&](auto faces) {
     for (int f : faces)
@@ -126,9 +129,12 @@ std::pair<int, int> piece_support(const Node& a, const Node& b, int ia, int ib, 
     return -1;
   };
   int face = -1;
-  if (a.kind == VertexOrigin::Vertex) face = try_faces(t.vertex_faces[a.index]);
-  else if (a.kind == VertexOrigin::Edge) face = try_faces(std::array<int, 2>{t.edge_faces(a.index, 0), t.edge_faces(a.index, 1)});
-  else face = try_faces(std::array<int, 1>{a.index});
+  if (a.kind == VertexOrigin::Vertex)
+    face = try_faces(t.vertex_faces[a.index]);
+  else if (a.kind == VertexOrigin::Edge)
+    face = try_faces(std::array<int, 2>{t.edge_faces(a.index, 0), t.edge_faces(a.index, 1)});
+  else
+    face = try_faces(std::array<int, 1>{a.index});
   return {face, -1};
 }
 
@@ -211,12 +217,12 @@ CutResult cut_mesh(const Vertices& V, const Faces& F, const std::vector<Curve>& 
     std::vector<std::vector<int>> clusters;
     for (size_t q = k; q < end; ++q) {
       const Vec3& b = places[order[q]].barycentric;
-      auto near = [&](const std::vector<int>& c) {
-        return (places[c[0]].barycentric - b).cwiseAbs().maxCoeff() < tol;
-      };
+      auto near = [&](const std::vector<int>& c) { return (places[c[0]].barycentric - b).cwiseAbs().maxCoeff() < tol; };
       const auto it = std::find_if(clusters.begin(), clusters.end(), near);
-      if (it == clusters.end()) clusters.push_back({order[q]});
-      else it->push_back(order[q]);
+      if (it == clusters.end())
+        clusters.push_back({order[q]});
+      else
+        it->push_back(order[q]);
     }
     for (const auto& c : clusters) close_cluster(c, VertexOrigin::Face);
     k = end;
@@ -238,9 +244,9 @@ CutResult cut_mesh(const Vertices& V, const Faces& F, const std::vector<Curve>& 
     }
   }
   std::sort(pieces.begin(), pieces.end(), [](const Piece& x, const Piece& y) { return x.key() < y.key(); });
-  pieces.erase(std::unique(pieces.begin(), pieces.end(),
-                           [](const Piece& x, const Piece& y) { return x.key() == y.key(); }),
-               pieces.end());
+  pieces.erase(
+      std::unique(pieces.begin(), pieces.end(), [](const Piece& x, const Piece& y) { return x.key() == y.key(); }),
+      pieces.end());
 
   // Drop pieces that end inside the mesh at a node no other piece reaches (slits left by collapsed slivers).
   auto on_mesh_boundary = [&](int node) {
@@ -332,7 +338,8 @@ CutResult cut_mesh(const Vertices& V, const Faces& F, const std::vector<Curve>& 
   const std::array<Vec3, 3> unit = {Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()};
   for (int f = 0; f < m; ++f) {
     bool touched = face_node_begin[f + 1] > face_node_begin[f] || face_piece_begin[f + 1] > face_piece_begin[f];
-    for (int k = 0; k < 3 && !touched; ++k) touched = edge_begin[t.face_edges(f, k) + 1] > edge_begin[t.face_edges(f, k)];
+    for (int k = 0; k < 3 && !touched; ++k)
+      touched = edge_begin[t.face_edges(f, k) + 1] > edge_begin[t.face_edges(f, k)];
     if (!touched) {
       faces.push_back({F(f, 0), F(f, 1), F(f, 2)});
       parents.push_back(f);
@@ -342,8 +349,7 @@ CutResult cut_mesh(const Vertices& V, const Faces& F, const std::vector<Curve>& 
     // The face in its plane: corner 0 at the origin, corner 1 on the x axis, corner 2 above it.
     const Vec3 a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
     const double ab = (b - a).norm();
-    const Eigen::Vector2d corner2d[3] = {
-        {0, 0}, {ab, 0}, {(c - a).dot(b - a) / ab, (b - a).cross(c - a).norm() / ab}};
+    const Eigen::Vector2d corner2d[3] = {{0, 0}, {ab, 0}, {(c - a).dot(b - a) / ab, (b - a).cross(c - a).norm() / ab}};
     SubdividedTriangle triangle;
     std::vector<int> ids;  // kept id of each local point
     std::vector<Vec3> local_barycentric;
@@ -369,8 +375,8 @@ CutResult cut_mesh(const Vertices& V, const Faces& F, const std::vector<Curve>& 
     for (int id = first_face_node + face_node_begin[f]; id < first_face_node + face_node_begin[f + 1]; ++id)
       add_point(id, nodes[kept_nodes[id]].barycentric, 0);
     for (int p = face_piece_begin[f]; p < face_piece_begin[f + 1]; ++p)
-      triangle.constraints.push_back({local.at(new_id[pieces[face_pieces[p]].u]),
-                                      local.at(new_id[pieces[face_pieces[p]].w])});
+      triangle.constraints.push_back(
+          {local.at(new_id[pieces[face_pieces[p]].u]), local.at(new_id[pieces[face_pieces[p]].w])});
     std::vector<std::array<int, 3>> triangles;
     try {
       triangles = triangulate_subdivided_triangle(triangle);
@@ -414,9 +420,11 @@ CutResult cut_mesh(const Vertices& V, const Faces& F, const std::vector<Curve>& 
     auto iw = std::find(chain.begin(), chain.end(), w) - chain.begin();
     if (iu > iw) std::swap(iu, iw);
     for (auto k = iu; k < iw; ++k)
-      curve_edges.push_back({{std::min(chain[k], chain[k + 1]), std::max(chain[k], chain[k + 1])}, p.label_a, p.label_b});
+      curve_edges.push_back(
+          {{std::min(chain[k], chain[k + 1]), std::max(chain[k], chain[k + 1])}, p.label_a, p.label_b});
   }
-  std::sort(curve_edges.begin(), curve_edges.end(), [](const CurveEdge& x, const CurveEdge& y) { return x.key < y.key; });
+  std::sort(curve_edges.begin(), curve_edges.end(),
+            [](const CurveEdge& x, const CurveEdge& y) { return x.key < y.key; });
   curve_edges.erase(std::unique(curve_edges.begin(), curve_edges.end(),
                                 [](const CurveEdge& x, const CurveEdge& y) { return x.key == y.key; }),
                     curve_edges.end());
@@ -443,8 +451,10 @@ CutResult cut_mesh(const Vertices& V, const Faces& F, const std::vector<Curve>& 
   for (size_t k = 0; k + 1 < face_edges.size(); ++k) {
     if (face_edges[k].first != face_edges[k + 1].first) continue;
     const CurveEdge* ce = curve_edge(face_edges[k].first);
-    if (ce) across.emplace_back(face_edges[k].second, face_edges[k + 1].second, ce);
-    else regions.unite(face_edges[k].second, face_edges[k + 1].second);
+    if (ce)
+      across.emplace_back(face_edges[k].second, face_edges[k + 1].second, ce);
+    else
+      regions.unite(face_edges[k].second, face_edges[k + 1].second);
   }
 
   // A region's label is that of its input vertices off the curves; regions without one take it across a curve.
@@ -474,8 +484,10 @@ CutResult cut_mesh(const Vertices& V, const Faces& F, const std::vector<Curve>& 
       const int r0 = regions.find(f0), r1 = regions.find(f1);
       for (const auto& [known, unknown] : {std::make_pair(r0, r1), std::make_pair(r1, r0)}) {
         if (region_label[known] == INT_MIN || region_label[unknown] != INT_MIN) continue;
-        if (region_label[known] == ce->label_a) region_label[unknown] = ce->label_b, changed = true;
-        else if (region_label[known] == ce->label_b) region_label[unknown] = ce->label_a, changed = true;
+        if (region_label[known] == ce->label_a)
+          region_label[unknown] = ce->label_b, changed = true;
+        else if (region_label[known] == ce->label_b)
+          region_label[unknown] = ce->label_a, changed = true;
       }
     }
   }
@@ -484,7 +496,8 @@ CutResult cut_mesh(const Vertices& V, const Faces& F, const std::vector<Curve>& 
     const int label = region_label[regions.find(f)];
     if (label == INT_MIN)
       throw std::invalid_argument("cut: the region of face " + std::to_string(f) + " (in input face " +
-                                  std::to_string(parents[f]) + ") holds no input vertex and its label cannot be inferred");
+                                  std::to_string(parents[f]) +
+                                  ") holds no input vertex and its label cannot be inferred");
     result.face_labels[f] = label;
   }
   result.input_vertices = n;
@@ -524,7 +537,8 @@ MeshPart extract_part(const CutResult& cut, int label) {
     if (cut.face_labels[f] != label) continue;
     faces.push_back(static_cast<int>(f));
     for (int k = 0; k < 3; ++k)
-      if (local[cut.F(f, k)] < 0) local[cut.F(f, k)] = static_cast<int>(vertices.size()), vertices.push_back(cut.F(f, k));
+      if (local[cut.F(f, k)] < 0)
+        local[cut.F(f, k)] = static_cast<int>(vertices.size()), vertices.push_back(cut.F(f, k));
   }
   part.V.resize(static_cast<Eigen::Index>(vertices.size()), 3);
   part.vertices = Eigen::Map<const IntVector>(vertices.data(), static_cast<Eigen::Index>(vertices.size()));

@@ -93,8 +93,8 @@ void clip_ears(const SubdividedTriangle& triangle, std::vector<int> ring, double
       for (int j = 0; j < n && empty; ++j) {
         const int p = ring[j];
         if (p == a || p == v || p == b) continue;
-        empty = !(orient(P[a], P[v], P[p]) >= -eps && orient(P[v], P[b], P[p]) >= -eps &&
-                  orient(P[b], P[a], P[p]) >= -eps);
+        empty =
+            !(orient(P[a], P[v], P[p]) >= -eps && orient(P[v], P[b], P[p]) >= -eps && orient(P[b], P[a], P[p]) >= -eps);
       }
       if (!empty) continue;
       const double squares = (P[v] - P[a]).squaredNorm() + (P[b] - P[v]).squaredNorm() + (P[a] - P[b]).squaredNorm();
@@ -105,8 +105,7 @@ void clip_ears(const SubdividedTriangle& triangle, std::vector<int> ring, double
     out.push_back({ring[(best + n - 1) % n], ring[best], ring[(best + 1) % n]});
     ring.erase(ring.begin() + best);
   }
-  if (ring.size() < 3 || !admissible(ring[0], ring[1], ring[2]))
-    throw std::runtime_error("a region is degenerate");
+  if (ring.size() < 3 || !admissible(ring[0], ring[1], ring[2])) throw std::runtime_error("a region is degenerate");
   out.push_back({ring[0], ring[1], ring[2]});
 }
 
@@ -127,8 +126,7 @@ std::vector<std::array<int, 3>> triangulate_subdivided_triangle(const Subdivided
   for (const auto& c : triangle.constraints) {
     if (c[0] < 0 || c[0] >= n || c[1] < 0 || c[1] >= n || c[0] == c[1])
       throw std::invalid_argument("a constraint's point ids are out of range");
-    if (triangle.sides[c[0]] & triangle.sides[c[1]])
-      throw std::invalid_argument("a constraint runs along a side");
+    if (triangle.sides[c[0]] & triangle.sides[c[1]]) throw std::invalid_argument("a constraint runs along a side");
     ++degree[c[0]], ++degree[c[1]];
   }
   for (int p = 0; p < n; ++p)

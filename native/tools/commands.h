@@ -8,5 +8,6 @@ namespace segrefine::cli {
 int run_evaluate(int argc, char** argv);
 int run_segment(int argc, char** argv);
 int run_refine(int argc, char** argv);
+int run_cut(int argc, char** argv);
 
 }  // namespace segrefine::cli

@@ -36,8 +36,8 @@ LevelSetCase level_set(const test_meshes::Mesh& mesh, const std::vector<Phase>& 
       if (c.phi[k][v] < c.phi[best][v]) best = static_cast<int>(k);
     c.vertex_labels[v] = best;
   }
-  c.curves = extract_zero_level_set(mesh.V, mesh.F, t, c.vertex_labels,
-                                    [&](int v, int label) { return c.phi[label][v]; });
+  c.curves =
+      extract_zero_level_set(mesh.V, mesh.F, t, c.vertex_labels, [&](int v, int label) { return c.phi[label][v]; });
   return c;
 }
 
@@ -129,7 +129,8 @@ PartShape check_part(const CutResult& cut, int label, const std::set<Edge>& cut_
   const MeshPart part = extract_part(cut, label);
   const MeshTopology t = build_topology(part.V, part.F);
   std::set<Edge> curve_edges;
-  for (Eigen::Index k = 0; k < cut.curve_edges.rows(); ++k) curve_edges.insert({cut.curve_edges(k, 0), cut.curve_edges(k, 1)});
+  for (Eigen::Index k = 0; k < cut.curve_edges.rows(); ++k)
+    curve_edges.insert({cut.curve_edges(k, 0), cut.curve_edges(k, 1)});
   std::set<Edge> part_boundary;
   for (const auto& [a, b] : boundary_edges(part.F)) {
     const Edge e = edge_key(part.vertices[a], part.vertices[b]);
@@ -158,7 +159,8 @@ void expect_curves_are_edges(const CutResult& cut, const ZeroLevelSet& curves, d
     for (const auto& p : curve.points) {
       double nearest = INFINITY;
       for (Eigen::Index k = 0; k < cut.curve_edges.rows(); ++k)
-        for (int j = 0; j < 2; ++j) nearest = std::min(nearest, (Vec3(cut.V.row(cut.curve_edges(k, j))) - p.xyz).norm());
+        for (int j = 0; j < 2; ++j)
+          nearest = std::min(nearest, (Vec3(cut.V.row(cut.curve_edges(k, j))) - p.xyz).norm());
       EXPECT_LE(nearest, moved);
     }
   // And no curve edge is longer than the longest piece between consecutive points (nothing was joined across).
@@ -175,8 +177,9 @@ double smallest_relative_area(const CutResult& cut, const test_meshes::Mesh& mes
   double smallest = INFINITY;
   for (Eigen::Index f = 0; f < cut.F.rows(); ++f) {
     const int p = cut.face_parents[f];
-    smallest = std::min(smallest, triangle_area(cut.V.row(cut.F(f, 0)), cut.V.row(cut.F(f, 1)), cut.V.row(cut.F(f, 2))) /
-                                      triangle_area(mesh.V.row(mesh.F(p, 0)), mesh.V.row(mesh.F(p, 1)), mesh.V.row(mesh.F(p, 2))));
+    smallest = std::min(
+        smallest, triangle_area(cut.V.row(cut.F(f, 0)), cut.V.row(cut.F(f, 1)), cut.V.row(cut.F(f, 2))) /
+                      triangle_area(mesh.V.row(mesh.F(p, 0)), mesh.V.row(mesh.F(p, 1)), mesh.V.row(mesh.F(p, 2))));
   }
   return smallest;
 }
@@ -365,8 +368,8 @@ TEST(Cut, CurveCrossingAFaceTwice) {
   for (const auto& p : curve.points)
     if (p.edge >= 0)
       for (int side = 0; side < 2; ++side) ++crossings_per_face[t.edge_faces(p.edge, side)];
-  EXPECT_TRUE(std::any_of(crossings_per_face.begin(), crossings_per_face.end(),
-                          [](const auto& x) { return x.second == 4; }));
+  EXPECT_TRUE(
+      std::any_of(crossings_per_face.begin(), crossings_per_face.end(), [](const auto& x) { return x.second == 4; }));
 
   const CutResult cut = cut_mesh(mesh.V, mesh.F, {curve}, labels);
   const double strip_area = 0.05 * 0.78;
@@ -404,8 +407,7 @@ TEST(Cut, LinearFieldsAreReproducedAndCornerSeamsStaySplit) {
   };
   Eigen::MatrixXd uv(3 * mesh.F.rows(), 2);
   for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
-    for (int k = 0; k < 3; ++k)
-      uv.row(3 * f + k) << mesh.V(mesh.F(f, k), 0) + offset(f), mesh.V(mesh.F(f, k), 1);
+    for (int k = 0; k < 3; ++k) uv.row(3 * f + k) << mesh.V(mesh.F(f, k), 0) + offset(f), mesh.V(mesh.F(f, k), 1);
   const Eigen::MatrixXd cut_uv = interpolate_corner_values(cut, uv);
   for (Eigen::Index f = 0; f < cut.F.rows(); ++f)
     for (int k = 0; k < 3; ++k) {
@@ -416,7 +418,8 @@ TEST(Cut, LinearFieldsAreReproducedAndCornerSeamsStaySplit) {
 
 TEST(Cut, BadInputSaysWhatIsWrong) {
   const auto mesh = test_meshes::grid(4, 4);
-  const auto c = level_set(mesh, {[](const Vec3& p) { return p.x() - 0.37; }, [](const Vec3& p) { return 0.37 - p.x(); }});
+  const auto c =
+      level_set(mesh, {[](const Vec3& p) { return p.x() - 0.37; }, [](const Vec3& p) { return 0.37 - p.x(); }});
   auto expect_message = [&](const std::vector<Curve>& curves, const IntVector& labels, const std::string& fragment) {
     try {
       cut_mesh(mesh.V, mesh.F, curves, labels);
@@ -438,7 +441,8 @@ TEST(Cut, BadInputSaysWhatIsWrong) {
   std::swap(bad[0].points[1], bad[0].points.back());
   expect_message(bad, c.vertex_labels, "lie on no common face");
   // Two curves crossing inside a face: the x = 0.37 line and a y = 0.33 line.
-  const auto d = level_set(mesh, {[](const Vec3& p) { return p.y() - 0.33; }, [](const Vec3& p) { return 0.33 - p.y(); }});
+  const auto d =
+      level_set(mesh, {[](const Vec3& p) { return p.y() - 0.33; }, [](const Vec3& p) { return 0.33 - p.y(); }});
   std::vector<Curve> crossing = curves_of(c.curves);
   crossing.push_back(d.curves.curves[0]);
   expect_message(crossing, c.vertex_labels, "cross");

@@ -60,7 +60,7 @@ struct CutResult {
   // The edges of the cut mesh along the curves (vertex ids, smaller first, sorted): the parts' boundaries inside
   // the mesh, e.g. UV seams.
   Eigen::Matrix<int, Eigen::Dynamic, 2, Eigen::RowMajor> curve_edges;
-  int snapped_points = 0;  // curve points the snapping rule moved (to a corner, a side, or a cluster)
+  int snapped_points = 0;                   // curve points the snapping rule moved (to a corner, a side, or a cluster)
   int input_vertices = 0, input_faces = 0;  // #V and #F of the input (the interpolators' row counts)
 };
 

@@ -2,10 +2,9 @@
 // the curve points on them, and the curve segments inside it, as a planar straight-line graph in the face's plane.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace segrefine {
 
