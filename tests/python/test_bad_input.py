@@ -138,6 +138,10 @@ BAD_FILES = [
      "3 0 1 2\n", "the PLY element junk has 1000000 entries but no properties"),
     ("truncated.ply", PLY_HEADER + "0 0 0\n1 0 0\n0 1\n" + " " * 20 + "\n", "file ends in vertex 2, property z"),
     ("two_corners.ply", PLY_HEADER + TRIANGLE_VERTICES + "2 0 1\n", "face 0 has 2 corners (at least 3)"),
+    # What CGAL prints when it refuses a file joins the one-line reason.
+    ("face_without_indices.ply", PLY_HEADER.replace("element face 1\n", "element face 1\nproperty uchar flag\n"
+                                                    "element faces 1\n") + TRIANGLE_VERTICES + "1\n3 0 1 2\n",
+     "not a readable .ply file (CGAL: Error: can't find vertex indices in PLY input)"),
 ]
 
 
