@@ -428,9 +428,6 @@ CutResult cut_mesh(const Vertices& V, const Faces& F, const std::vector<Curve>& 
   curve_edges.erase(std::unique(curve_edges.begin(), curve_edges.end(),
                                 [](const CurveEdge& x, const CurveEdge& y) { return x.key == y.key; }),
                     curve_edges.end());
-  result.curve_edges.resize(static_cast<Eigen::Index>(curve_edges.size()), 2);
-  for (size_t k = 0; k < curve_edges.size(); ++k)
-    result.curve_edges.row(k) << curve_edges[k].key.first, curve_edges[k].key.second;
   auto curve_edge = [&](const std::pair<int, int>& key) -> const CurveEdge* {
     const auto it = std::lower_bound(curve_edges.begin(), curve_edges.end(), key,
                                      [](const CurveEdge& x, const std::pair<int, int>& k) { return x.key < k; });
@@ -500,6 +497,16 @@ CutResult cut_mesh(const Vertices& V, const Faces& F, const std::vector<Curve>& 
                                   ") holds no input vertex and its label cannot be inferred");
     result.face_labels[f] = label;
   }
+  // The curve edges that separate two labels (a piece left between faces of one label, where snapping merged a
+  // sliver's two sides, cuts nothing).
+  std::vector<char> separates(curve_edges.size(), 0);
+  for (const auto& [f0, f1, ce] : across)
+    separates[ce - curve_edges.data()] = result.face_labels[f0] != result.face_labels[f1];
+  std::vector<std::pair<int, int>> kept_edges;
+  for (size_t k = 0; k < curve_edges.size(); ++k)
+    if (separates[k]) kept_edges.push_back(curve_edges[k].key);
+  result.curve_edges.resize(static_cast<Eigen::Index>(kept_edges.size()), 2);
+  for (size_t k = 0; k < kept_edges.size(); ++k) result.curve_edges.row(k) << kept_edges[k].first, kept_edges[k].second;
   result.input_vertices = n;
   result.input_faces = m;
   return result;

@@ -385,6 +385,19 @@ TEST(Cut, CurveCrossingAFaceTwice) {
   EXPECT_EQ(outer.boundary_loops, 2);
 }
 
+TEST(Cut, AStripThinnerThanTheToleranceVanishes) {
+  // The strip of CurveCrossingAFaceTwice 1e-9 wide: its two sides' points on each edge (4e-9 apart in t) and its
+  // corners merge, the two sides become one path ending inside the mesh, and that slit is dropped: nothing is cut.
+  const auto mesh = test_meshes::grid(4, 4);
+  const std::vector<Vec3> strip = {{0.40, 0.10, 0}, {0.40 + 1e-9, 0.10, 0}, {0.40 + 1e-9, 0.88, 0}, {0.40, 0.88, 0}};
+  const CutResult cut = cut_mesh(mesh.V, mesh.F, {embed_polygon(mesh, strip, 1)}, IntVector::Zero(mesh.V.rows()));
+  EXPECT_GT(cut.snapped_points, 0);
+  EXPECT_EQ(cut.V.rows(), mesh.V.rows());
+  EXPECT_TRUE(cut.F == mesh.F);
+  EXPECT_TRUE((cut.face_labels.array() == 0).all());
+  EXPECT_EQ(cut.curve_edges.rows(), 0);
+}
+
 TEST(Cut, LinearFieldsAreReproducedAndCornerSeamsStaySplit) {
   const auto mesh = test_meshes::icosphere(2);
   const auto c = level_set(mesh, {[](const Vec3& p) { return p.x() - 0.2 * p.y() - 0.1; },

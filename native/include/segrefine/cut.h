@@ -57,8 +57,8 @@ struct CutResult {
   IntVector origin_index;
   VertexTriples origin_vertices;
   Barycentrics origin_weights;
-  // The edges of the cut mesh along the curves (vertex ids, smaller first, sorted): the parts' boundaries inside
-  // the mesh, e.g. UV seams.
+  // The edges of the cut mesh along the curves that separate two labels (vertex ids, smaller first, sorted): the
+  // parts' boundaries inside the mesh, e.g. UV seams.
   Eigen::Matrix<int, Eigen::Dynamic, 2, Eigen::RowMajor> curve_edges;
   int snapped_points = 0;                   // curve points the snapping rule moved (to a corner, a side, or a cluster)
   int input_vertices = 0, input_faces = 0;  // #V and #F of the input (the interpolators' row counts)
