@@ -168,7 +168,9 @@ class SEGREFINE_OT_refine(bpy.types.Operator):
         except _expected_errors() as error:
             self.report({'ERROR'}, _message(error))
             return {'CANCELLED'}
-        self.report({'INFO'}, "; ".join(pipeline.report_line(job.name, job.result.report) for job in jobs))
+        reports = [job.result.report for job in jobs]
+        self.report({pipeline.report_level(reports)},
+                    "; ".join(pipeline.report_line(job.name, job.result.report) for job in jobs))
         return {'FINISHED'}
 
     def invoke(self, context, event):
@@ -260,7 +262,8 @@ class SEGREFINE_OT_refine(bpy.types.Operator):
         except _expected_errors() as error:
             return self._finish(context, {'CANCELLED'}, ('ERROR', _message(error)))
         line = "; ".join(pipeline.report_line(job.name, job.result.report) for job in self._jobs)
-        return self._finish(context, {'FINISHED'}, ('INFO', line))
+        level = pipeline.report_level([job.result.report for job in self._jobs])
+        return self._finish(context, {'FINISHED'}, (level, line))
 
     def _finish(self, context, status, message):
         window_manager = context.window_manager

@@ -22,7 +22,7 @@ OPTION_SPECS = {
     "scheme": (str, "explicit", None, None),
     "band_rings": (int, 5, 1, 100),
     "reinit_interval": (int, 40, 1, 10000),
-    "max_steps": (int, 0, 0, 1000000),  # 0 = the core's automatic cap (550 explicit, 1000 semi-implicit)
+    "max_steps": (int, 0, 0, 1000000),  # 0 = the core's automatic cap (a safety net)
     "gamma": (float, 0.0, 0.0, math.inf),
     "balloon": (float, 0.0, -math.inf, math.inf),
     "keep_segments": (bool, False, None, None),
@@ -362,6 +362,9 @@ def refine_mesh(mesh, polygon_labels, options=None, vertex_colours=None, corner_
                                                    triangle_areas(mesh.V, mesh.F), mesh.polygon_count)
     report = dict(result["report"])
     report.setdefault("seconds", time.perf_counter() - start)
+    # The core names segments by their compact index: the report speaks in the user's label values.
+    report["events"] = [dict(e, label=int(values[e["label"]]) if 0 <= e["label"] < values.size else e["label"])
+                        for e in report.get("events", [])]
     return RefineResult(polygon_labels=user_values(polygon_result, values),
                         vertex_labels=user_values(vertex_labels, values),
                         curves=clean_curves(result["curves"]), report=report, label_values=values)
@@ -380,13 +383,27 @@ def user_values(compact, values):
     return out
 
 
+def stopped_at_cap(report):
+    """True when the run ended at the step cap: its boundaries were still moving."""
+    return report.get("reason") == "step cap"
+
+
+def report_level(reports):
+    """The level of the operator's result message: a run stopped at the step cap is a warning."""
+    return 'WARNING' if any(stopped_at_cap(r) for r in reports) else 'INFO'
+
+
 def report_line(name, report):
-    """One human line about a finished run."""
+    """One human line about a finished run: how it ended, what changed, what it cost."""
     parts = ["%s: %s steps" % (name, report.get("steps", "?"))]
-    if "converged" in report:
-        parts.append("converged" if report["converged"] else "not converged")
-    if report.get("reason"):
+    if stopped_at_cap(report):
+        parts.append("stopped at the step cap before the boundaries settled (raise Max Steps)")
+    elif report.get("reason"):
         parts.append(str(report["reason"]))
+    for kind in ("vanished", "split", "merged"):
+        labels = sorted({e["label"] for e in report.get("events", []) if e.get("kind") == kind})
+        if labels:
+            parts.append("segment%s %s %s" % ("s" if len(labels) > 1 else "", " ".join(map(str, labels)), kind))
     if "curve_count" in report:
         parts.append("%s curves" % report["curve_count"])
     if "curve_length" in report:

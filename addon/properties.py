@@ -44,8 +44,8 @@ class SegrefineSettings(bpy.types.PropertyGroup):
                                  description="Steps between reinitialisations of the distance functions",
                                  default=_defaults["reinit_interval"], min=1, max=10000, soft_max=100)
     max_steps: IntProperty(name="Max Steps",
-                           description="Hard cap on the number of flow steps; 0 = automatic (5000 explicit, 2000 "
-                                       "semi-implicit)",
+                           description="Hard cap on the number of flow steps; 0 = automatic, a safety net that runs "
+                                       "end before (they stop when the boundaries settle)",
                            default=_defaults["max_steps"], min=0, max=1000000, soft_max=10000)
     gamma: FloatProperty(name="Gamma", description="Concavity sensitivity (Eq. 5); 0 = automatic, scale-free",
                          default=_defaults["gamma"], min=0.0, soft_max=100.0)

@@ -88,7 +88,8 @@ py::dict report_to_dict(const RefineReport& r) {
   d["curve_count"] = r.curve_count;
   d["curve_length"] = r.curve_length;
   d["search"] = py::dict(py::arg("tubes") = r.search_tubes, py::arg("faces_changed") = r.search_faces_changed,
-                         py::arg("sweeps") = r.search_sweeps);
+                         py::arg("sweeps") = r.search_sweeps,
+                         py::arg("fidelity") = r.fidelity);
   d["energy_before"] = r.energy_before;
   d["energy_after"] = r.energy_after;
   d["energy_history"] = r.energy_history;
@@ -121,7 +122,7 @@ void bind_refine(py::module_& m) {
          const std::string& scheme, const std::string& divergence, int band_rings, int reinit_interval, int max_steps, double gamma, double balloon,
          double time_step, double explicit_stability, double convergence_tolerance, bool single_level_set,
          bool keep_segments, bool evolve_interfaces_once, bool measure_bare_product, double search_width,
-         double fidelity, const py::object& vertex_colours, const py::object& corner_colours, const std::string& colour_measure,
+         std::optional<double> fidelity, const py::object& vertex_colours, const py::object& corner_colours, const std::string& colour_measure,
          const py::object& indicator, const py::object& progress) {
         const Vertices v = to_vertices(V);
         const Faces f = to_faces(F);
@@ -207,7 +208,7 @@ void bind_refine(py::module_& m) {
       py::arg("max_steps") = -1, py::arg("gamma") = 0.0, py::arg("balloon") = 0.0, py::arg("time_step") = 0.0,
       py::arg("explicit_stability") = FlowOptions().explicit_stability, py::arg("convergence_tolerance") = 0.02, py::arg("single_level_set") = false, py::arg("keep_segments") = false,
       py::arg("evolve_interfaces_once") = true, py::arg("measure_bare_product") = false,
-      py::arg("search_width") = SearchOptions().width, py::arg("fidelity") = SearchOptions().fidelity,
+      py::arg("search_width") = SearchOptions().width, py::arg("fidelity") = py::none(),
       py::arg("vertex_colours") = py::none(), py::arg("corner_colours") = py::none(), py::arg("colour_measure") = "hue",
       py::arg("indicator") = py::none(),
       py::arg("progress") = py::none(),
@@ -219,11 +220,13 @@ sRGB in [0, 1]; colour_measure 'hue' (the paper's) or 'lab'), 'constriction' (g 
 float (n,) in [0, 1]). keep_segments: no segment loses its last vertex (none vanishes).
 search_width: the half-width of the tube around each boundary between labelled segments, as a fraction of
 sqrt(area of the smaller segment); the boundary moves to the best place in its tube on either side, and stays
-inside it. fidelity: the weight of the area between the result and the input, as a fraction of 1 / half-width.
+inside it. fidelity: the weight of the area between the result and the input, as a fraction of 1 / half-width;
+None = the criterion's automatic value (weaker for 'constriction', where a loop must be free to travel to a neck),
+reported in report['search']['fidelity'].
 search_width=0, fidelity=0: the paper's pure flow of Eq. 4.
 scheme: 'explicit' (default) or 'semi_implicit'. divergence: 'weak' (default, P1 weak form: stable on any mesh) or
 'paper' (Eq. 10's W_div of the quadratic-fit W_grad: unstable on irregular meshes, kept to compare). gamma: Eq. 5 scale, 0 = automatic. balloon: nu of Section 7.1,
-> 0 grows labelled segments. max_steps: the step cap, -1 = automatic (5000 explicit steps, 2000 semi-implicit: a safety net, runs end stationary before it),
+> 0 grows labelled segments. max_steps: the step cap, -1 = automatic (report['max_steps']: a safety net, runs end stationary before it),
 0 = no flow (the labels through level sets and back). time_step: 0 = automatic; explicit_stability: the automatic explicit step as a
 fraction of its stability bound, in (0, 1]. single_level_set: the paper's one-U mode (two-colourable
 segmentations only). evolve_interfaces_once: the explicit weak scheme steps a two-phase interface once, not once

@@ -76,7 +76,7 @@ SearchResult search_boundaries(const Vertices& V, const Faces& F, const MeshTopo
                                const Vector& g, const SearchOptions& options) {
   if (!(options.width >= 0) || !std::isfinite(options.width))
     throw std::invalid_argument("search_width must be a non-negative number");
-  if (!(options.fidelity >= 0) || !std::isfinite(options.fidelity))
+  if (!options.fidelity || !(*options.fidelity >= 0) || !std::isfinite(*options.fidelity))
     throw std::invalid_argument("fidelity must be a non-negative number");
   SearchResult result;
   result.face_labels = face_labels;
@@ -127,7 +127,7 @@ SearchResult search_boundaries(const Vertices& V, const Faces& F, const MeshTopo
     tube.b = pair.second;
     const double width =
         std::max(options.width * std::sqrt(std::min(label_area[tube.a], label_area[tube.b])), kMinimumTubeRings * h);
-    tube.lambda = options.fidelity / width;
+    tube.lambda = *options.fidelity / width;
     const double reach_a = reach_into(tube.a, width), reach_b = reach_into(tube.b, width);
     auto in_pair = [&](int e) {
       for (int k = 0; k < 2; ++k) {

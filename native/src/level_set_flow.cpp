@@ -20,6 +20,12 @@ constexpr double kMassScaling = 1.8;
 // bound and strongly distorted meshes lose stability where |grad phi| varies across a vertex's faces (J rose 5%
 // in a period).
 constexpr double kStablePercentile = 0.95;
+// ... but the step is never below the median vertex's stable step over this factor: on graded meshes (CAD models
+// with long slivers, the poles of a surface of revolution) the 95th percentile is 10x the median or more, and the
+// flow would need that many more steps. Up to a third of the vertices then get their mass scaled (each runs at
+// its own stable rate: local time stepping; PSB 341/342 reach their stationary state in 900-2500 steps instead of
+// not at all in 5000).
+constexpr double kMaxStiffnessOverMedian = 3.0;
 
 // Gradients of the three hat functions of face f (constant on it), and its area.
 double hat_gradients(const Vertices& V, const Faces& F, int f, Vec3 basis[3]) {
@@ -102,8 +108,14 @@ double LevelSetFlow::automatic_time_step() const {
   std::vector<double> bounds(row_bound_.data(), row_bound_.data() + row_bound_.size());
   const size_t q = static_cast<size_t>(kStablePercentile * (bounds.size() - 1));
   std::nth_element(bounds.begin(), bounds.begin() + q, bounds.end());
-  const double stable = 2 / bounds[q];
-  if (options_.scheme == Scheme::SemiImplicit) return options_.semi_implicit_scale * stable;
+  double stiff = bounds[q];
+  if (options_.scheme == Scheme::SemiImplicit) return options_.semi_implicit_scale * 2 / stiff;
+  if (options_.divergence == Divergence::Weak) {  // the mass scaling keeps the stiffer vertices stable
+    const size_t m = bounds.size() / 2;
+    std::nth_element(bounds.begin(), bounds.begin() + m, bounds.begin() + q);
+    stiff = std::min(stiff, kMaxStiffnessOverMedian * bounds[m]);
+  }
+  const double stable = 2 / stiff;
   // The paper's rule needs the total curve length: about one mean edge per face where phases meet.
   int crossed = 0;
   for (Eigen::Index f = 0; f < F_.rows(); ++f)

@@ -99,6 +99,10 @@ double curve_energy(const ZeroLevelSet& curves, const Faces& F, const Vector& g)
   return J;
 }
 
+double automatic_fidelity(Criterion criterion) {
+  return criterion == Criterion::Constriction ? 0.02 : 0.4;
+}
+
 RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_labels, const RefineOptions& options) {
   const auto start = thread_seconds();
   RefineResult result;
@@ -122,7 +126,10 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
 
   // The global step of the refinement energy: boundaries move to the best place in their tubes, on either side.
   const auto search_start = thread_seconds();
-  SearchResult search = search_boundaries(V, F, t, face_labels, g, options.search);
+  SearchOptions search_options = options.search;
+  if (!search_options.fidelity) search_options.fidelity = automatic_fidelity(options.criterion);
+  report.fidelity = *search_options.fidelity;
+  SearchResult search = search_boundaries(V, F, t, face_labels, g, search_options);
   if (options.flow.keep_segments) {
     // A segment the search emptied gets its faces back (the flow then keeps it).
     std::map<int, int> count;
@@ -201,7 +208,12 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
   double bare_seconds = 0, bare_overhead = 0;
   std::vector<int> vanished_at(num_phases, -1);  // step at which each phase was first seen empty
   report.reason = "step cap";
-  for (int step = 1; step <= max_steps; ++step) {
+  // No two phases meet (a single segment): nothing can move, the input is the stationary state.
+  if (initial_curves.curves.empty()) {
+    report.converged = true;
+    report.reason = "no boundaries";
+  }
+  for (int step = 1; step <= max_steps && !report.converged; ++step) {
     const auto step_start = thread_seconds();
     flow.step();
     report.seconds_steps += seconds_since(step_start);

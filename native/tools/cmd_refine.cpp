@@ -87,7 +87,8 @@ void write_report(const std::string& path, const RefineResult& result) {
   json.key("periods").value(r.seconds_periods).key("bare_product").value(r.seconds_bare_product);
   json.key("output").value(r.seconds_output).key("search").value(r.seconds_search).end_object();
   json.key("search").begin_object().key("tubes").value(r.search_tubes);
-  json.key("faces_changed").value(r.search_faces_changed).key("sweeps").value(r.search_sweeps).end_object();
+  json.key("faces_changed").value(r.search_faces_changed).key("sweeps").value(r.search_sweeps);
+  json.key("fidelity").value(r.fidelity).end_object();
   json.key("band_size").value(r.band_size).key("max_band_size").value(r.max_band_size);
   json.key("reinitialisations").value(r.reinitialisations).key("band_rebuilds").value(r.band_rebuilds);
   json.key("mass_scaled_vertices").value(r.mass_scaled_vertices);
@@ -129,14 +130,16 @@ int run_refine(int argc, char** argv) {
       {"--balloon", "NU", 1, false, "balloon force nu (Section 7.1), > 0 grows segments, default 0"},
       {"--band", "K", 1, false, "narrow band in rings, default 5"},
       {"--reinit", "K", 1, false, "reinitialise every K steps, default 40"},
-      {"--max-steps", "N", 1, false, "step cap (a safety net), default automatic (5000 explicit, 2000 semi-implicit)"},
+      {"--max-steps", "N", 1, false,
+       "step cap (a safety net), default automatic (" + std::to_string(kAutomaticExplicitSteps) + " explicit, " +
+           std::to_string(kAutomaticSemiImplicitSteps) + " semi-implicit)"},
       {"--scheme", "S", 1, false, "explicit (default) | semi-implicit"},
       {"--time-step", "DT", 1, false, "time step, default automatic"},
       {"--single-level-set", "", 0, false, "the paper's single U (two-colourable segmentations only)"},
       {"--keep-segments", "", 0, false, "no segment vanishes (each keeps at least one vertex)"},
       {"--search-width", "W", 1, false,
        "tube half-width around each boundary, fraction of sqrt(smaller segment's area), default 0.3 (0 = none)"},
-      {"--fidelity", "L", 1, false, "weight of the area moved, fraction of 1 / tube half-width, default 0.02"},
+      {"--fidelity", "L", 1, false, "weight of the area moved, fraction of 1 / tube half-width, default automatic (weaker for constriction)"},
   }};
   const ParsedArgs args = parse_args(argc, argv, command);
   if (args.help) return print_help(command);
@@ -184,7 +187,7 @@ int run_refine(int argc, char** argv) {
   options.single_level_set = args.has("--single-level-set");
   options.flow.keep_segments = args.has("--keep-segments");
   options.search.width = parse_double("--search-width", args.value("--search-width", "0.3"));
-  options.search.fidelity = parse_double("--fidelity", args.value("--fidelity", "0.02"));
+  if (args.has("--fidelity")) options.search.fidelity = parse_double("--fidelity", args.value("--fidelity"));
 
   RefineResult result;
   try {

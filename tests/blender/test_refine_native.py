@@ -120,3 +120,29 @@ def test_auto_segment_then_refine(addon, scene):
     assert bpy.ops.segrefine.auto_segment() == {'FINISHED'}
     assert "segrefine_initial" in sphere.data.attributes
     assert sys.version_info[:2] == tuple(int(x) for x in addon.native.get().python_version.split(".")[:2])
+
+
+def test_result_message_warns_at_the_step_cap_and_names_vanished_segments(addon, sphere):
+    scene = bpy.context.scene.segrefine
+    scene.max_steps = 40  # one period: the boundary is still moving
+    capped = run(addon, sphere).result.report
+    assert capped["reason"] == "step cap"
+    assert "stopped at the step cap" in addon.pipeline.report_line("Sphere", capped)
+    assert addon.pipeline.report_level([capped]) == 'WARNING'
+    # A small disc in label 9 on the sphere's side: the sliver rule lets it vanish, and the line says so in the
+    # user's label value.
+    centres = polygon_centres(sphere)
+    labels = wavy_split(sphere) * 4 + 3
+    disc = np.linalg.norm(centres - [1, 0, 0], axis=1) < 0.3  # about two edges across: below the sliver depth
+    assert disc.sum() >= 6
+    labels[disc] = 9
+    set_face_int_attribute(sphere, "parts_with_disc", labels)
+    scene.attribute_name = "parts_with_disc"
+    scene.max_steps = 0  # the automatic cap
+    report = run(addon, sphere).result.report
+    assert report["converged"]
+    vanished = [e["label"] for e in report["events"] if e["kind"] == "vanished"]
+    assert vanished == [9]
+    line = addon.pipeline.report_line("Sphere", report)
+    assert "segment 9 vanished" in line and "step cap" not in line
+    assert addon.pipeline.report_level([report]) == 'INFO'

@@ -156,8 +156,17 @@ def test_concavity_on_non_orientable_mesh_is_a_clear_error():
             a, b, c, d = vid(i, j), vid(i + 1, j), vid(i, j + 1), vid(i + 1, j + 1)
             F += [[a, b, d], [a, d, c]]
     F = np.array(F, dtype=np.int32)
-    labels = (np.arange(len(F)) < len(F) // 2).astype(np.int32)
+    labels = ((np.arange(len(F)) % (2 * ns)) // 2 < ns // 2).astype(np.int32)  # two halves along the strip
     with pytest.raises(ValueError, match="non-orientable"):
         _segrefine.refine(V, F, labels)
     out = _segrefine.refine(V, F, labels, criterion="constriction", max_steps=10)
     assert out["report"]["steps"] == 10
+
+
+def test_single_segment_is_stationary_at_once():
+    # No boundary: nothing can move, so the run ends before the first step instead of stepping to the cap.
+    V, F, _ = disc_problem()
+    out = _segrefine.refine(V, F, np.full(len(F), 7, dtype=np.int32))
+    report = out["report"]
+    assert (report["steps"], report["converged"], report["reason"]) == (0, True, "no boundaries")
+    assert np.all(out["face_labels"] == 7) and np.all(out["vertex_labels"] == 7) and out["curves"] == []

@@ -7,6 +7,7 @@
 // result through faces under the same energy and the same tube (FlowOptions::fidelity, FlowOptions::free_vertices).
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "segrefine/mesh_topology.h"
@@ -21,7 +22,8 @@ struct SearchOptions {
   double width = 0.3;
   // lambda of J, as a fraction of 1 / (tube half-width): a crease whose g is below 1 - fidelity is reached from
   // anywhere in the tube; with nothing to snap to, a boundary stays where it is (a move costs area, not length).
-  double fidelity = 0.02;
+  // Unset: refine() takes automatic_fidelity(criterion) (refine.h).
+  std::optional<double> fidelity;
 };
 
 constexpr double kMinimumTubeRings = 2.0;

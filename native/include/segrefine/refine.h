@@ -43,6 +43,12 @@ struct RefineOptions {
   std::function<bool(double, const ZeroLevelSet&)> progress;
 };
 
+// The refinement energy's fidelity when the caller sets none. An indicator with contrast (concavity, colour,
+// custom) has creases to find: a boundary leaves its place only for one clearly better (g below 0.6 of its own),
+// which keeps good boundaries where they are. g = 1 (constriction) has no crease, only length: a loop must be free
+// to travel to a neck, so the fidelity there only keeps a boundary from sliding for a gain below 2%.
+double automatic_fidelity(Criterion criterion);
+
 struct Cancelled : std::runtime_error {
   Cancelled() : std::runtime_error("refinement cancelled") {}
 };
@@ -60,7 +66,7 @@ struct RefineReport {
   int steps = 0;
   int max_steps = 0;  // the step cap used (FlowOptions::max_steps resolved)
   bool converged = false;
-  std::string reason;  // "stationary" (zero set stopped moving) or "step cap"
+  std::string reason;  // "stationary" (zero set stopped moving), "no boundaries" (one segment) or "step cap"
   // CPU seconds of the calling thread (cpu_clock.h): wall time on an idle machine, not inflated by other jobs.
   // seconds_search (the boundary search) is part of seconds_precompute.
   double seconds_precompute = 0, seconds_search = 0, seconds_flow = 0, seconds_output = 0;
@@ -79,6 +85,7 @@ struct RefineReport {
   int curve_count = 0;
   double curve_length = 0;
   int search_tubes = 0, search_faces_changed = 0, search_sweeps = 0;  // SearchResult's counts
+  double fidelity = 0;  // the fidelity used (the caller's, or automatic_fidelity)
   double energy_before = 0, energy_after = 0;  // J of Eq. 2 over all curves (before: the input's boundaries)
   std::vector<double> energy_history;          // J after each reinitialisation period
   std::vector<int> fit_kind_counts;             // vertices per FitKind
