@@ -21,6 +21,8 @@ if bpy is not None:
     from . import blender_io, native, operators, pipeline, properties, ui  # noqa: F401
 
     _modules = (properties, operators, ui)
+    from . import cut
+    _modules += (cut,)
 else:
     _modules = ()
 

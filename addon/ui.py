@@ -63,6 +63,9 @@ class SEGREFINE_PT_main(SegrefinePanelMixin, bpy.types.Panel):
                 layout.progress(factor=operators.modal_state["fraction"], type='BAR')
         else:
             row.operator("segrefine.refine", icon='PLAY')
+            row = layout.row(align=True)
+            row.operator("segrefine.cut", text="Cut into Objects", icon='MOD_EXPLODE').mode = 'OBJECTS'
+            row.operator("segrefine.cut", text="Cut Mesh", icon='MOD_BOOLEAN').mode = 'MESH'
 
 
 class SEGREFINE_PT_parameters(SegrefinePanelMixin, bpy.types.Panel):

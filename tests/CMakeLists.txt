@@ -37,3 +37,12 @@ if(SEGREFINE_XVFB_RUN)
   set_tests_properties(blender_ui_tests PROPERTIES TIMEOUT 600
     ENVIRONMENT "SEGREFINE_ADDON_PATH=${PROJECT_BINARY_DIR}/addon")
 endif()
+
+# Tier 3c: segrefine.cut's undo step in Blender's real interface under Xvfb (ed.undo needs a window).
+if(SEGREFINE_XVFB_RUN)
+  add_test(NAME blender_ui_cut_tests
+    COMMAND ${SEGREFINE_XVFB_RUN} -a -s "-screen 0 1280x800x24"
+            ${SEGREFINE_BLENDER} --factory-startup -noaudio --python ${CMAKE_CURRENT_SOURCE_DIR}/blender/ui_cut.py)
+  set_tests_properties(blender_ui_cut_tests PROPERTIES TIMEOUT 300
+    ENVIRONMENT "SEGREFINE_ADDON_PATH=${PROJECT_BINARY_DIR}/addon")
+endif()
