@@ -8,75 +8,94 @@ namespace {
 
 // J is stationary when it stays within this fraction of convergence_tolerance (relative) over three periods.
 constexpr double kEnergyWindow = 0.05;
+// The window over which a front's net motion is measured: long enough in flow time for a front that oscillates
+// about its stationary place (a balloon against a narrow colour edge, a vertex flipping at a junction) to come
+// back, at most this many periods.
+constexpr int kWindowPeriods = 10;
 
-// (edge, position along it) of every edge crossing of the curves, sorted by edge.
-std::vector<std::pair<int, double>> crossings(const ZeroLevelSet& z) {
-  std::vector<std::pair<int, double>> out;
-  for (const auto& c : z.curves)
+}  // namespace
+
+std::vector<ConvergenceMonitor::Crossing> ConvergenceMonitor::crossings(const ZeroLevelSet& z) {
+  std::vector<Crossing> out;
+  for (const auto& c : z.curves) {
+    const int front = front_index_.emplace(std::make_pair(c.label_a, c.label_b), front_index_.size()).first->second;
     for (const auto& p : c.points)
-      if (p.edge >= 0) out.emplace_back(p.edge, p.edge_t);
+      if (p.edge >= 0) out.push_back({p.edge, p.edge_t, front});
+  }
   std::sort(out.begin(), out.end());
   return out;
 }
 
-// Largest displacement of a crossing between two extractions (both ways): a crossing on an edge crossed before
-// moved along it; one on a newly crossed edge moved from the nearest old crossing on an edge sharing a vertex with
-// it (a curve passing through a vertex hops between its edges without moving), else by the whole edge.
-struct Motion {
-  double max = 0, mean = 0;
-};
-Motion crossing_motion(const std::vector<std::pair<int, double>>& before,
-                       const std::vector<std::pair<int, double>>& after, const Vertices& V, const MeshTopology& t) {
-  auto point = [&](int e, double u) -> Vec3 { return (1 - u) * V.row(t.edges(e, 0)) + u * V.row(t.edges(e, 1)); };
-  auto one_way = [&](const std::vector<std::pair<int, double>>& from, const std::vector<std::pair<int, double>>& to) {
+// Displacement of a crossing between two extractions (both ways): a crossing on an edge crossed before moved along
+// it; one on a newly crossed edge moved from the nearest old crossing on an edge sharing a vertex with it (a curve
+// passing through a vertex hops between its edges without moving), else by the whole edge.
+ConvergenceMonitor::Motion ConvergenceMonitor::motion(const std::vector<Crossing>& before,
+                                                      const std::vector<Crossing>& after) const {
+  auto point = [&](int e, double u) -> Vec3 { return (1 - u) * V_.row(t_.edges(e, 0)) + u * V_.row(t_.edges(e, 1)); };
+  const size_t fronts = front_index_.size();
+  auto one_way = [&](const std::vector<Crossing>& from, const std::vector<Crossing>& to) {
     auto find = [&](int e) {
-      auto it = std::lower_bound(to.begin(), to.end(), std::make_pair(e, -1.0));
-      return (it != to.end() && it->first == e) ? it : to.end();
+      auto it = std::lower_bound(to.begin(), to.end(), Crossing{e, -1.0, 0});
+      return (it != to.end() && it->edge == e) ? it : to.end();
     };
-    Motion motion;
-    for (const auto& [e, u] : from) {
-      const Vec3 p = point(e, u);
-      double best = (V.row(t.edges(e, 0)) - V.row(t.edges(e, 1))).norm();
-      auto same = find(e);
+    Motion m;
+    std::vector<double> front_sum(fronts, 0.0);
+    std::vector<int> front_count(fronts, 0);
+    for (const auto& c : from) {
+      const Vec3 p = point(c.edge, c.t);
+      double best = (V_.row(t_.edges(c.edge, 0)) - V_.row(t_.edges(c.edge, 1))).norm();
+      auto same = find(c.edge);
       if (same != to.end()) {
-        best = std::min(best, (point(e, same->second) - p).norm());
+        best = std::min(best, (point(c.edge, same->t) - p).norm());
       } else {
         for (int k = 0; k < 2; ++k)
-          for (int f : t.vertex_faces[t.edges(e, k)])
-            for (int c = 0; c < 3; ++c) {
-              auto other = find(t.face_edges(f, c));
-              if (other != to.end()) best = std::min(best, (point(other->first, other->second) - p).norm());
+          for (int f : t_.vertex_faces[t_.edges(c.edge, k)])
+            for (int j = 0; j < 3; ++j) {
+              auto other = find(t_.face_edges(f, j));
+              if (other != to.end()) best = std::min(best, (point(other->edge, other->t) - p).norm());
             }
       }
-      motion.max = std::max(motion.max, best);
-      motion.mean += best / static_cast<double>(from.size());
+      m.max = std::max(m.max, best);
+      m.mean += best / static_cast<double>(from.size());
+      front_sum[c.front] += best;
+      ++front_count[c.front];
     }
-    return motion;
+    for (size_t k = 0; k < fronts; ++k)
+      if (front_count[k] > 0) m.front_mean = std::max(m.front_mean, front_sum[k] / front_count[k]);
+    return m;
   };
   const Motion a = one_way(after, before), b = one_way(before, after);
-  return {std::max(a.max, b.max), std::max(a.mean, b.mean)};
+  return {std::max(a.max, b.max), std::max(a.mean, b.mean), std::max(a.front_mean, b.front_mean)};
 }
-
-}  // namespace
 
 ConvergenceMonitor::ConvergenceMonitor(const Vertices& V, const MeshTopology& t, const FlowOptions& options,
                                        const ZeroLevelSet& initial, double initial_energy, double mean_edge)
-    : V_(V),
-      t_(t),
-      options_(options),
-      mean_edge_(mean_edge),
-      crossings_(crossings(initial)),
-      energies_{initial_energy} {}
+    : V_(V), t_(t), options_(options), mean_edge_(mean_edge), energies_{initial_energy} {
+  crossings_ = crossings(initial);
+  window_.push_back({crossings_, 0.0});
+}
 
 bool ConvergenceMonitor::end_period(const ZeroLevelSet& curves, double energy, double flow_time) {
   const double h = mean_edge_;
   const double tolerance = options_.convergence_tolerance * h;
-  // The crossings' motion is compared with the tolerance scaled by the period's duration, relative to
-  // reinit_interval steps of h^2, so the small explicit steps are not mistaken for convergence.
-  const double scale = std::min(1.0, flow_time / (options_.reinit_interval * h * h));
+  // Motion is compared with the tolerance scaled by the flow time it took, relative to reinit_interval steps of
+  // h^2, so the small explicit steps are not mistaken for convergence.
+  const double reference_time = options_.reinit_interval * h * h;
+  const double scale = std::min(1.0, flow_time / reference_time);
+  time_ += flow_time;
   const auto now = crossings(curves);
-  const Motion moved = crossing_motion(crossings_, now, V_, t_);
+  const Motion moved = motion(crossings_, now);
   crossings_ = now;
+  // Net motion over the window (the oldest snapshot that is at most a reference time old, or kWindowPeriods
+  // periods): each front's mean displacement must stay below the tolerance scaled to the window's flow time. A
+  // front oscillating in place passes, one drifting does not, however the others behave.
+  while (window_.size() > 1 && (time_ - window_[1].time >= reference_time || window_.size() > kWindowPeriods))
+    window_.pop_front();
+  const Snapshot& oldest = window_.front();
+  const bool full_window = time_ - oldest.time >= reference_time || window_.size() == kWindowPeriods;
+  const double window_scale = std::min(1.0, (time_ - oldest.time) / reference_time);
+  const bool settled_in_window = full_window && motion(oldest.crossings, now).front_mean < tolerance * window_scale;
+  window_.push_back({now, time_});
   const double decrease = energies_.back() - energy;
   // A front settling onto its stationary state moves less each period, geometrically: it is stationary too when
   // the motion still to come, extrapolated from the last two periods (m r / (1 - r), r the ratio of their
@@ -97,7 +116,7 @@ bool ConvergenceMonitor::end_period(const ZeroLevelSet& curves, double energy, d
     low = std::min(low, energies_[k]);
     high = std::max(high, energies_[k]);
   }
-  const bool quiet = moved.max < tolerance * scale ||
+  const bool quiet = moved.max < tolerance * scale || settled_in_window ||
                      (periods >= 2 && moved.mean < tolerance * scale &&
                       high - low <= kEnergyWindow * options_.convergence_tolerance * energy) ||
                      settling(moved.max, previous_motion_, tolerance) ||

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import _segrefine
-from meshes import limb, revolution
+from meshes import icosphere, limb, mean_edge_length, revolution
 
 
 @pytest.fixture(scope="module")
@@ -88,3 +88,22 @@ def test_dumbbell_loop_settles_at_the_neck():
     points = out["curves"][0]["points"]
     assert np.abs(points[:, 2]).max() < 2 / 160, "within one edge of the neck at z = 0"
     assert out["curves"][0]["length"] == pytest.approx(2 * np.pi * 0.2, rel=0.02)
+
+
+@pytest.mark.parametrize("scheme", ["explicit", "semi_implicit"])
+def test_region_shrinks_onto_a_colour_edge_and_stops(scheme):
+    # Red above a wavy latitude, blue below; a region z > -0.3 shrunk by the balloon stops on the colour edge. The
+    # explicit front oscillates about the narrow valley of g there: the run still ends stationary.
+    V, F = icosphere(5)
+    edge = lambda angle: 0.2 + 0.15 * np.sin(3 * angle)
+    red = V[:, 2] > edge(np.arctan2(V[:, 1], V[:, 0]))
+    colours = np.where(red[:, None], [0.9, 0.1, 0.1], [0.1, 0.3, 0.9])
+    labels = np.where(V[F].mean(axis=1)[:, 2] > -0.3, 0, -1).astype(np.int32)
+    out = _segrefine.refine(V, F, labels, criterion="colour", vertex_colours=colours, balloon=-1.0, scheme=scheme)
+    assert out["report"]["converged"], out["report"]["reason"]
+    assert len(out["curves"]) == 1
+    points = out["curves"][0]["points"]
+    # Distance along the meridian to the colour edge (the unit sphere: the difference of latitudes).
+    latitude = np.arcsin(np.clip(points[:, 2], -1, 1))
+    distance = np.abs(latitude - np.arcsin(edge(np.arctan2(points[:, 1], points[:, 0]))))
+    assert distance.mean() < 0.5 * mean_edge_length(V, F)

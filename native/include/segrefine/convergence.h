@@ -2,6 +2,8 @@
 // period from how far the curves' edge crossings moved and how J changed.
 #pragma once
 
+#include <deque>
+#include <map>
 #include <utility>
 #include <vector>
 
@@ -21,12 +23,34 @@ class ConvergenceMonitor {
   bool end_period(const ZeroLevelSet& curves, double energy, double flow_time);
 
  private:
+  // (edge, position along it, front) of every edge crossing, sorted by edge; a front is a pair of phases.
+  struct Crossing {
+    int edge;
+    double t;
+    int front;
+    bool operator<(const Crossing& o) const { return edge < o.edge || (edge == o.edge && t < o.t); }
+  };
+  struct Snapshot {
+    std::vector<Crossing> crossings;
+    double time;  // flow time at its extraction
+  };
+  std::vector<Crossing> crossings(const ZeroLevelSet& z);  // numbers new fronts as it meets them
+  // Largest and mean displacement of the crossings between two extractions, and the largest over fronts of a
+  // front's mean displacement.
+  struct Motion {
+    double max = 0, mean = 0, front_mean = 0;
+  };
+  Motion motion(const std::vector<Crossing>& before, const std::vector<Crossing>& after) const;
+
   const Vertices& V_;
   const MeshTopology& t_;
   FlowOptions options_;
   double mean_edge_;
-  std::vector<std::pair<int, double>> crossings_;  // (edge, position along it) at the end of the last period
-  std::vector<double> energies_;                   // J at the end of every period, the start first
+  std::vector<Crossing> crossings_;  // at the end of the last period
+  std::deque<Snapshot> window_;      // the crossings at the ends of the last periods (kWindowPeriods at most)
+  std::map<std::pair<int, int>, int> front_index_;  // (label_a, label_b) of a curve -> its front
+  double time_ = 0;
+  std::vector<double> energies_;  // J at the end of every period, the start first
   double previous_motion_ = -1, previous_decrease_ = -1;
   int quiet_periods_ = 0;
 };

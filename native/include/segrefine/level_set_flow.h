@@ -33,7 +33,7 @@ enum class Scheme {
   Explicit,      // U^{n+1} = U^n + dt A(U^n) U^n, the paper's scheme
 };
 
-constexpr int kAutomaticExplicitSteps = 5000;
+constexpr int kAutomaticExplicitSteps = 10000;
 constexpr int kAutomaticSemiImplicitSteps = 2000;
 
 struct FlowOptions {
