@@ -178,3 +178,23 @@ def limb(samples=260, around=96, body=1.0, radius=0.35, length=1.5):
     spacing = float(np.linalg.norm(np.diff(profile, axis=0), axis=1).mean())
     V, F = revolution(profile, around)
     return V, F, crease, spacing
+
+
+def bump_blob(level):
+    """An icosphere (20 * 4^level faces) with a round bump on top: a concave crease ring at its foot (z about 0.62)
+    and a convex shoulder above it. The same shape at every level, for resolution studies."""
+    V, F = icosphere(level)
+    r = 1 + 0.35 / (1 + np.exp(-(V[:, 2] - 0.7) / 0.04))
+    return V * r[:, None], F
+
+
+def polyline_distance(points, curve, closed=True):
+    """Distance from each point (k, 3) to the polyline through curve (n, 3)."""
+    a, b = curve[:-1], curve[1:]
+    if closed:
+        a, b = np.vstack([a, curve[-1:]]), np.vstack([b, curve[:1]])
+    ab = b - a
+    t = (np.einsum("pk,sk->ps", points, ab) - np.einsum("sk,sk->s", a, ab)) / np.maximum(
+        np.einsum("sk,sk->s", ab, ab), 1e-300)
+    closest = a[None] + np.clip(t, 0, 1)[..., None] * ab[None]
+    return np.linalg.norm(points[:, None] - closest, axis=2).min(axis=1)

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import _segrefine
-from meshes import icosphere, limb, mean_edge_length, revolution
+from meshes import bump_blob, icosphere, limb, mean_edge_length, polyline_distance, revolution
 
 
 @pytest.fixture(scope="module")
@@ -54,6 +54,16 @@ def test_ring_on_a_cylinder_stays_where_it_is():
     assert out["report"]["converged"]
     z = np.vstack([c["points"] for c in out["curves"]])[:, 2]
     assert np.abs(z - 1.3).max() < h, "within one ring"
+
+
+def test_great_circle_of_a_sphere_stays_where_it_is():
+    # The equator is the longest latitude, so any slide shortens it; the fidelity holds it (a latitude circle away
+    # from the equator moves toward the pole until the length it saves no longer pays for the area, docs/design.md).
+    V, F = icosphere(5)
+    out = _segrefine.refine(V, F, ring_labels(V, F, 0.0))
+    assert out["report"]["converged"]
+    z = np.vstack([c["points"] for c in out["curves"]])[:, 2]
+    assert np.abs(z).max() < mean_edge_length(V, F), "within one ring"
 
 
 def test_meridian_of_a_torus_stays_where_it_is():
@@ -107,3 +117,20 @@ def test_region_shrinks_onto_a_colour_edge_and_stops(scheme):
     latitude = np.arcsin(np.clip(points[:, 2], -1, 1))
     distance = np.abs(latitude - np.arcsin(edge(np.arctan2(points[:, 1], points[:, 0]))))
     assert distance.mean() < 0.5 * mean_edge_length(V, F)
+
+
+@pytest.mark.parametrize("start", [0.5, 0.62])
+def test_two_resolutions_give_the_same_curve(start):
+    # The bump blob at 20K and 80K faces, the same initial region (above a latitude of the unit sphere, below or at
+    # the crease): both runs end stationary on the crease, within 1 coarse edge of each other.
+    curves = []
+    for level in (5, 6):
+        V, F = bump_blob(level)
+        unit = V / np.linalg.norm(V, axis=1, keepdims=True)
+        out = _segrefine.refine(V, F, (unit[F].mean(axis=1)[:, 2] > start).astype(np.int32))
+        assert out["report"]["converged"], out["report"]["reason"]
+        assert len(out["curves"]) == 1
+        curves.append((out["curves"][0], mean_edge_length(V, F)))
+    (coarse, h), (fine, _) = curves
+    assert polyline_distance(coarse["points"], fine["points"]).max() < h
+    assert coarse["length"] == pytest.approx(fine["length"], rel=0.01)
