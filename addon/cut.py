@@ -37,9 +37,14 @@ class CutMesh:
         cut_function = native.require("cut")
         curves = [dict(curve, segments=tuple(int(x) for x in pipeline.user_values(
             np.asarray(curve["segments"]), result.label_values))) for curve in result.curves]
-        cut = cut_function(np.ascontiguousarray(mesh_arrays.V, dtype=np.float64),
-                           np.ascontiguousarray(mesh_arrays.F, dtype=np.int32), curves,
-                           np.ascontiguousarray(result.vertex_labels, dtype=np.int32))
+        # The core takes used vertices only (loose ones are dropped, as the refinement drops them); renumbering in
+        # order keeps its edge numbering and the direction of every edge, so the curves' edges and t still apply.
+        used = np.unique(mesh_arrays.F)
+        renumber = np.full(len(mesh_arrays.V), -1, dtype=np.int64)
+        renumber[used] = np.arange(len(used))
+        cut = cut_function(np.ascontiguousarray(np.asarray(mesh_arrays.V, dtype=np.float64)[used]),
+                           np.ascontiguousarray(renumber[mesh_arrays.F], dtype=np.int32), curves,
+                           np.ascontiguousarray(np.asarray(result.vertex_labels)[used], dtype=np.int32))
         F, parents, labels = cut["F"], cut["face_parents"], cut["face_labels"]
         triangle_count, polygon_count = len(mesh_arrays.F), mesh_arrays.polygon_count
         # A polygon stays as it is when each of its triangles is copied unchanged and all carry one label.
@@ -72,7 +77,7 @@ class CutMesh:
             if kept_one:
                 loops = np.arange(loop_starts[i], loop_starts[i] + loop_totals[i])
                 sizes.append(len(loops))
-                vertices.append(loop_vertices[loops])
+                vertices.append(renumber[loop_vertices[loops]])
                 corner_loops.append(np.repeat(loops[:, None], 3, axis=1))
                 corner_weights.append(np.tile([1.0, 0.0, 0.0], (len(loops), 1)))
                 sources.append(i)
@@ -91,7 +96,7 @@ class CutMesh:
         self.corner_weights = np.concatenate(corner_weights)
         self.polygon_sources = np.asarray(sources, dtype=np.int64)
         self.polygon_labels = np.asarray(polygon_labels, dtype=np.int32)
-        self.vertex_sources = cut["origin_vertices"]
+        self.vertex_sources = used[cut["origin_vertices"]]  # Blender's vertex ids
         self.vertex_weights = cut["origin_weights"]
         self.curve_edges = cut["curve_edges"]
 
@@ -130,13 +135,40 @@ def read_attributes(obj):
             "active_uv": mesh.uv_layers.active_index if len(mesh.uv_layers) else -1}
 
 
+def fan_vertices(loop_vertices, sizes):
+    """(used, local): one output vertex per fan of polygons around each input vertex (a part pinched at a vertex,
+    where two curves pass through it, gets that vertex once per fan, so it is a manifold mesh); used[i] is the input
+    vertex behind output vertex i, local[l] the output vertex of loop l."""
+    starts = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.int64)
+    polygon = np.repeat(np.arange(len(sizes)), sizes)
+    position = np.arange(len(loop_vertices)) - starts[polygon]
+    following = starts[polygon] + (position + 1) % np.asarray(sizes)[polygon]
+    ends = np.sort(np.column_stack([loop_vertices, loop_vertices[following]]), axis=1)
+    order = np.lexsort((ends[:, 1], ends[:, 0]))
+    parent = list(range(len(loop_vertices)))
+
+    def find(x):
+        while parent[x] != x:
+            parent[x] = parent[parent[x]]
+            x = parent[x]
+        return x
+    shared = np.flatnonzero(np.all(ends[order[1:]] == ends[order[:-1]], axis=1))
+    for a, b in zip(order[shared].tolist(), order[shared + 1].tolist()):
+        for x in (a, following[a]):  # the loops of polygon a's edge, each joined to b's loop at the same vertex
+            y = b if loop_vertices[b] == loop_vertices[x] else following[b]
+            parent[find(x)] = find(int(y))
+    roots = np.array([find(x) for x in range(len(loop_vertices))], dtype=np.int64)
+    _, first, local = np.unique(roots, return_index=True, return_inverse=True)
+    return loop_vertices[first], local.ravel()
+
+
 def build_object(name, source, cut, polygons, attributes, mode, mark_sharp, created):
     """A new object (linked next to `source`) with the output polygons `polygons` of `cut`."""
     starts = np.concatenate([[0], np.cumsum(cut.polygon_sizes)])
     loops = np.concatenate([np.arange(starts[p], starts[p + 1]) for p in polygons]) if len(polygons) else \
         np.zeros(0, np.int64)
-    used, local = np.unique(cut.polygon_vertices[loops], return_inverse=True)
     sizes = cut.polygon_sizes[polygons]
+    used, local = fan_vertices(cut.polygon_vertices[loops], sizes)
     faces = np.split(local, np.cumsum(sizes)[:-1]) if len(sizes) else []
     mesh = bpy.data.meshes.new(name)
     created.append((bpy.data.meshes, mesh))
@@ -189,9 +221,9 @@ def build_object(name, source, cut, polygons, attributes, mode, mark_sharp, crea
 
 
 def cut_object(obj, settings, mode='OBJECTS', mark_sharp=False, progress=None):
-    """Refine `obj` with `settings` (a properties.settings_dict), cut it and create the new objects (all or none).
-    Returns them."""
-    job = operators.Job(obj, settings)
+    """Refine `obj`'s base mesh (modifiers not applied: the outputs inherit its attributes) with `settings` (a
+    properties.settings_dict), cut it and create the new objects (all or none). Returns them."""
+    job = operators.Job(obj, dict(settings, mesh_source='BASE'))
     job.run(progress)
     mesh = obj.data
     loop_starts = _get(mesh.polygons, "loop_start", np.int64, len(mesh.polygons))

@@ -135,8 +135,8 @@ void bind_cut(py::module_& m) {
       "Cuts the mesh along curves (as refine returns them: dicts with edges, edge_t, faces, barycentric, closed,\n"
       "segments): every curve point on an edge splits it, junctions split their face, crossed faces are\n"
       "re-triangulated, and each face gets the label of the region it lies in (from vertex_labels, int (n,):\n"
-      "refine's 'vertex_labels'). Points within snap_tolerance (relative: of an edge's t, or barycentric) of a\n"
-      "vertex, a side or each other are snapped (rule in cut.h, docs/cut.md).\n"
+      "refine's 'vertex_labels'). Points closer than snap_tolerance x the bounding box's diagonal to a vertex, a\n"
+      "side or each other are snapped (rule in cut.h, docs/cut.md).\n"
       "Returns a dict: V float64 (n', 3) (the input's vertices first, in order), F int32 (m', 3), face_labels,\n"
       "face_parents (the input face of each face), corner_barycentric (m', 3, 3) (each corner in its parent face),\n"
       "origin_kind int32 (n',) (0 input vertex, 1 edge point, 2 point inside a face), origin_index (the vertex,\n"
@@ -145,6 +145,25 @@ void bind_cut(py::module_& m) {
       "(n, ...) or corner_data (m, 3, ...) float arrays also their interpolation on the cut mesh (n', ...) and\n"
       "(m', 3, ...). Raises ValueError for invalid meshes, curves or labels, and curves that cross or do not\n"
       "separate the labels.");
+  m.def(
+      "extract_part",
+      [](const py::array& V, const py::array& F, const py::array& face_labels, int label) {
+        const Vertices v = to_vertices(V);
+        const Faces f = to_faces(F);
+        const IntVector labels = to_int_vector(face_labels, "face_labels", f.rows());
+        MeshPart part;
+        {
+          py::gil_scoped_release release;
+          part = extract_part(v, f, labels, label);
+        }
+        return py::make_tuple(rows_to_numpy(part.V, {part.V.rows(), 3}), rows_to_numpy(part.F, {part.F.rows(), 3}),
+                              rows_to_numpy(part.vertices, {part.vertices.rows()}),
+                              rows_to_numpy(part.faces, {part.faces.rows()}));
+      },
+      py::arg("V"), py::arg("F"), py::arg("face_labels"), py::arg("label"),
+      "One segment of a mesh (e.g. cut's V, F, face_labels) as a mesh of its own: (V_part, F_part, vertices,\n"
+      "faces), vertices and faces the mesh's ids behind the part's. A vertex where the part pinches (its faces\n"
+      "around it form several fans) appears once per fan, so every part is a manifold mesh.");
 }
 
 }  // namespace segrefine::python

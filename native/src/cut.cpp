@@ -45,8 +45,9 @@ std::string point_name(size_t curve, size_t point) {
   return "curve " + std::to_string(curve) + " point " + std::to_string(point);
 }
 
-// Rules 1 and 2 for one curve point.
-Place place_point(const CurvePoint& p, const Faces& F, const MeshTopology& t, double tol, const std::string& name) {
+// Rules 1 and 2 for one curve point; distance the snapping distance.
+Place place_point(const CurvePoint& p, const Vertices& V, const Faces& F, const MeshTopology& t, double distance,
+                  const std::string& name) {
   Place place;
   if (p.edge >= 0) {
     if (p.edge >= t.edges.rows())
@@ -63,7 +64,13 @@ Place place_point(const CurvePoint& p, const Faces& F, const MeshTopology& t, do
     if (!b.allFinite() || b.minCoeff() < -1e-9 || std::abs(b.sum() - 1) > 1e-9)
       throw std::invalid_argument("cut: " + name + ": barycentric coordinates must be >= 0 and sum to 1");
     const Vec3 lambda = b.cwiseMax(0.0) / b.cwiseMax(0.0).sum();
-    const int small = (lambda.array() < tol).count();
+    // Distance to the side opposite corner k: lambda_k times that corner's height, 2 area / |side|.
+    const Vec3 corner[3] = {V.row(F(p.face, 0)), V.row(F(p.face, 1)), V.row(F(p.face, 2))};
+    const double twice_area = (corner[1] - corner[0]).cross(corner[2] - corner[0]).norm();
+    Vec3 side_distance;
+    for (int k = 0; k < 3; ++k)
+      side_distance[k] = lambda[k] * twice_area / (corner[(k + 2) % 3] - corner[(k + 1) % 3]).norm();
+    const int small = (side_distance.array() < distance).count();
     if (small >= 2) {
       int k;
       lambda.maxCoeff(&k);
@@ -79,7 +86,7 @@ Place place_point(const CurvePoint& p, const Faces& F, const MeshTopology& t, do
     }
     // Onto the side opposite the small coordinate's corner k: from corner i = k + 1 to corner j = k + 2.
     int k;
-    lambda.minCoeff(&k);
+    side_distance.minCoeff(&k);
     const int i = (k + 1) % 3, j = (k + 2) % 3;
     const int e = t.face_edges(p.face, i);
     const double s = lambda[j] / (lambda[i] + lambda[j]);
@@ -88,8 +95,9 @@ Place place_point(const CurvePoint& p, const Faces& F, const MeshTopology& t, do
     place.t = t.edges(e, 0) == F(p.face, i) ? s : 1 - s;
     place.moved = true;
   }
-  if (place.t < tol || place.t > 1 - tol) {
-    place.index = t.edges(place.index, place.t < tol ? 0 : 1);
+  const double length = (V.row(t.edges(place.index, 1)) - V.row(t.edges(place.index, 0))).norm();
+  if (place.t * length < distance || (1 - place.t) * length < distance) {
+    place.index = t.edges(place.index, place.t * length < distance ? 0 : 1);
     place.kind = VertexOrigin::Vertex;
     place.moved = true;
   }
@@ -157,15 +165,17 @@ CutResult cut_mesh(const Vertices& V, const Faces& F, const std::vector<Curve>& 
   if (vertex_labels.size() != n)
     throw std::invalid_argument("cut: vertex_labels has " + std::to_string(vertex_labels.size()) + " entries for " +
                                 std::to_string(n) + " vertices");
-  const double tol = options.snap_tolerance;
-  if (!(tol >= 0 && tol < 0.25)) throw std::invalid_argument("cut: snap_tolerance must lie in [0, 0.25)");
+  if (!(options.snap_tolerance >= 0 && options.snap_tolerance < 0.01))
+    throw std::invalid_argument("cut: snap_tolerance must lie in [0, 0.01)");
+  // The snapping distance, on the scale of build_topology's zero-area floor (the bounding box's diagonal).
+  const double snap_distance = options.snap_tolerance * (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
 
   // Rules 1 and 2, point by point (raw points numbered curve by curve).
   std::vector<Place> places;
   std::vector<size_t> curve_begin = {0};
   for (size_t c = 0; c < curves.size(); ++c) {
     for (size_t i = 0; i < curves[c].points.size(); ++i)
-      places.push_back(place_point(curves[c].points[i], F, t, tol, point_name(c, i)));
+      places.push_back(place_point(curves[c].points[i], V, F, t, snap_distance, point_name(c, i)));
     curve_begin.push_back(places.size());
   }
 
@@ -201,8 +211,10 @@ CutResult cut_mesh(const Vertices& V, const Faces& F, const std::vector<Curve>& 
   };
   for (size_t k = 0; k < order.size();) {
     std::vector<int> members = {order[k]};
-    for (++k; k < order.size() && places[order[k]].index == places[members[0]].index &&
-              places[order[k]].t - places[order[k - 1]].t < tol;
+    const int e = places[members[0]].index;
+    const double length = (V.row(t.edges(e, 1)) - V.row(t.edges(e, 0))).norm();
+    for (++k; k < order.size() && places[order[k]].index == e &&
+              (places[order[k]].t - places[order[k - 1]].t) * length < snap_distance;
          ++k)
       members.push_back(order[k]);
     close_cluster(members, VertexOrigin::Edge);
@@ -215,9 +227,12 @@ CutResult cut_mesh(const Vertices& V, const Faces& F, const std::vector<Curve>& 
     size_t end = k;
     while (end < order.size() && places[order[end]].index == places[order[k]].index) ++end;
     std::vector<std::vector<int>> clusters;
+    const int f = places[order[k]].index;
+    const Eigen::Matrix3d corners = (Eigen::Matrix3d() << V.row(F(f, 0)), V.row(F(f, 1)), V.row(F(f, 2))).finished();
+    auto position = [&](int p) -> Vec3 { return corners.transpose() * places[p].barycentric; };
     for (size_t q = k; q < end; ++q) {
-      const Vec3& b = places[order[q]].barycentric;
-      auto near = [&](const std::vector<int>& c) { return (places[c[0]].barycentric - b).cwiseAbs().maxCoeff() < tol; };
+      const Vec3 x = position(order[q]);
+      auto near = [&](const std::vector<int>& c) { return (position(c[0]) - x).norm() < snap_distance; };
       const auto it = std::find_if(clusters.begin(), clusters.end(), near);
       if (it == clusters.end())
         clusters.push_back({order[q]});
@@ -537,23 +552,50 @@ Eigen::MatrixXd interpolate_corner_values(const CutResult& cut, const Eigen::Mat
   return out;
 }
 
-MeshPart extract_part(const CutResult& cut, int label) {
-  MeshPart part;
-  std::vector<int> local(cut.V.rows(), -1), vertices, faces;
-  for (Eigen::Index f = 0; f < cut.F.rows(); ++f) {
-    if (cut.face_labels[f] != label) continue;
-    faces.push_back(static_cast<int>(f));
+MeshPart extract_part(const Vertices& V, const Faces& F, const IntVector& face_labels, int label) {
+  if (face_labels.size() != F.rows())
+    throw std::invalid_argument("extract_part: face_labels has " + std::to_string(face_labels.size()) +
+                                " entries for " + std::to_string(F.rows()) + " faces");
+  std::vector<int> faces;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    if (face_labels[f] == label) faces.push_back(static_cast<int>(f));
+  const int m = static_cast<int>(faces.size());
+  // Corners 3 i + k of the part's faces; corners at one vertex join across every edge two part faces share, so a
+  // vertex's corners fall into one class per fan of the part around it.
+  auto corner_at = [&](int i, int v) {
     for (int k = 0; k < 3; ++k)
-      if (local[cut.F(f, k)] < 0)
-        local[cut.F(f, k)] = static_cast<int>(vertices.size()), vertices.push_back(cut.F(f, k));
+      if (F(faces[i], k) == v) return 3 * i + k;
+    return -1;
+  };
+  std::vector<std::tuple<int, int, int>> edges;  // (smaller vertex, larger vertex, face i)
+  edges.reserve(3 * m);
+  for (int i = 0; i < m; ++i)
+    for (int k = 0; k < 3; ++k) {
+      const int u = F(faces[i], k), w = F(faces[i], (k + 1) % 3);
+      edges.emplace_back(std::min(u, w), std::max(u, w), i);
+    }
+  std::sort(edges.begin(), edges.end());
+  UnionFind fans(3 * m);
+  for (size_t k = 0; k + 1 < edges.size(); ++k) {
+    const auto [u, w, i] = edges[k];
+    const auto [u2, w2, j] = edges[k + 1];
+    if (u != u2 || w != w2) continue;
+    fans.unite(corner_at(i, u), corner_at(j, u));
+    fans.unite(corner_at(i, w), corner_at(j, w));
   }
-  part.V.resize(static_cast<Eigen::Index>(vertices.size()), 3);
+  MeshPart part;
+  std::vector<int> class_vertex(3 * m, -1), vertices;
+  part.F.resize(m, 3);
+  for (int i = 0; i < m; ++i)
+    for (int k = 0; k < 3; ++k) {
+      int& id = class_vertex[fans.find(3 * i + k)];
+      if (id < 0) id = static_cast<int>(vertices.size()), vertices.push_back(F(faces[i], k));
+      part.F(i, k) = id;
+    }
   part.vertices = Eigen::Map<const IntVector>(vertices.data(), static_cast<Eigen::Index>(vertices.size()));
-  for (size_t v = 0; v < vertices.size(); ++v) part.V.row(v) = cut.V.row(vertices[v]);
-  part.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
-  part.faces = Eigen::Map<const IntVector>(faces.data(), static_cast<Eigen::Index>(faces.size()));
-  for (size_t f = 0; f < faces.size(); ++f)
-    for (int k = 0; k < 3; ++k) part.F(f, k) = local[cut.F(faces[f], k)];
+  part.faces = Eigen::Map<const IntVector>(faces.data(), m);
+  part.V.resize(static_cast<Eigen::Index>(vertices.size()), 3);
+  for (size_t v = 0; v < vertices.size(); ++v) part.V.row(v) = V.row(vertices[v]);
   return part;
 }
 

@@ -33,7 +33,7 @@ int run_cut(int argc, char** argv) {
           {"--out-mesh", "OUT.ply", 1, true, "the cut mesh: .ply (face property 'label'), .obj (groups) or .off"},
           {"--out-parts", "DIR", 1, false, "one mesh per segment, DIR/segment_<label> in --out-mesh's format"},
           {"--snap-tolerance", "T", 1, false,
-           "relative snapping tolerance of curve points, default " + default_tolerance()},
+           "snap curve points closer than T x the bounding box diagonal, default " + default_tolerance()},
       }};
   for (auto& spec : refine_option_specs()) command.options.push_back(spec);
   const ParsedArgs args = parse_args(argc, argv, command);
@@ -69,7 +69,7 @@ int run_cut(int argc, char** argv) {
   const std::set<int> segments(cut.face_labels.data(), cut.face_labels.data() + cut.face_labels.size());
   if (args.has("--out-parts")) {
     for (int label : segments) {
-      const MeshPart part = extract_part(cut, label);
+      const MeshPart part = extract_part(cut.V, cut.F, cut.face_labels, label);
       const std::string path = (parts_dir / ("segment_" + segment_name(label) + extension.string())).string();
       write_labelled_mesh(path, part.V, part.F, IntVector::Constant(part.F.rows(), label));
     }

@@ -172,3 +172,13 @@ def test_bad_input_reports_and_creates_nothing(sphere):
     with pytest.raises(RuntimeError, match="no attribute 'missing'"):
         bpy.ops.segrefine.cut(mode='OBJECTS')
     assert {obj.name for obj in bpy.data.objects} == names
+
+
+def test_a_part_pinched_at_a_vertex_gets_one_vertex_per_fan(addon):
+    from segrefine import cut
+    # Two triangles touching only at vertex 0, and a quad sharing an edge with the first: vertex 0 splits in two.
+    loops = np.array([0, 1, 2, 0, 3, 4, 1, 5, 6, 2])
+    used, local = cut.fan_vertices(loops, np.array([3, 3, 4]))
+    assert sorted(used.tolist()) == [0, 0, 1, 2, 3, 4, 5, 6]
+    assert np.array_equal(used[local], loops)
+    assert local[0] != local[3] and local[1] == local[6] and local[2] == local[9]

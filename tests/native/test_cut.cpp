@@ -126,7 +126,7 @@ struct PartShape {
 // Its boundary edges (in cut-mesh ids) are the curve edges and mesh-boundary edges it touches: the part's boundary is
 // exactly the curves plus the input's boundary.
 PartShape check_part(const CutResult& cut, int label, const std::set<Edge>& cut_boundary) {
-  const MeshPart part = extract_part(cut, label);
+  const MeshPart part = extract_part(cut.V, cut.F, cut.face_labels, label);
   const MeshTopology t = build_topology(part.V, part.F);
   std::set<Edge> curve_edges;
   for (Eigen::Index k = 0; k < cut.curve_edges.rows(); ++k)
@@ -189,7 +189,8 @@ void expect_areas(const CutResult& cut, const test_meshes::Mesh& mesh, const std
   const double total = mesh_area(mesh.V, mesh.F);
   double sum = 0;
   for (const auto& [label, area] : reference) {
-    const double part = mesh_area(extract_part(cut, label).V, extract_part(cut, label).F);
+    const MeshPart part_mesh = extract_part(cut.V, cut.F, cut.face_labels, label);
+    const double part = mesh_area(part_mesh.V, part_mesh.F);
     sum += part;
     EXPECT_NEAR(part, area, relative * area) << "label " << label;
   }
@@ -459,6 +460,21 @@ TEST(Cut, BadInputSaysWhatIsWrong) {
   std::vector<Curve> crossing = curves_of(c.curves);
   crossing.push_back(d.curves.curves[0]);
   expect_message(crossing, c.vertex_labels, "cross");
+}
+
+TEST(Cut, APartPinchedAtAVertexGetsOneVertexPerFan) {
+  // Two triangles of one label that touch only at vertex 0 (as where two curves pass through one vertex): the part
+  // has vertex 0 twice, so it is a manifold mesh.
+  Vertices V(5, 3);
+  V << 0, 0, 0, 1, 0, 0, 1, 1, 0, -1, 0, 0, -1, -1, 0;
+  Faces F(2, 3);
+  F << 0, 1, 2, 0, 3, 4;
+  const MeshPart part = extract_part(V, F, IntVector::Zero(2), 0);
+  EXPECT_EQ(part.V.rows(), 6);
+  EXPECT_EQ((part.vertices.array() == 0).count(), 2);
+  EXPECT_NO_THROW(build_topology(part.V, part.F));
+  for (Eigen::Index f = 0; f < 2; ++f)
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(part.vertices[part.F(f, k)], F(part.faces[f], k));
 }
 
 TEST(CutTriangulate, ChordsAndAJunctionGiveTrianglesCoveringTheFace) {

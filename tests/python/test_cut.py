@@ -25,10 +25,15 @@ def edges_with_counts(F):
 
 
 def part(cut, label):
-    """The faces of one label as a mesh of their own (vertices renumbered)."""
-    F = cut["F"][cut["face_labels"] == label]
-    used, local = np.unique(F, return_inverse=True)
-    return cut["V"][used], local.reshape(-1, 3).astype(np.int32), used
+    """The faces of one label as a mesh of their own (extract_part: a pinched vertex once per fan)."""
+    V, F, vertices, _ = _segrefine.extract_part(cut["V"], cut["F"], cut["face_labels"], label)
+    return V, F, vertices
+
+
+def validate(V, F):
+    """Raises ValueError unless build_topology accepts the mesh (manifold, one fan per vertex, no face below its
+    zero-area floor): cut with no curves runs exactly that check."""
+    _segrefine.cut(V, F, [], np.zeros(len(V), np.int32))
 
 
 def euler_characteristic(V, F):
@@ -59,6 +64,7 @@ def test_the_parts_cover_the_mesh_and_are_discs_bounded_by_the_curves(sphere_thi
     edges, counts = edges_with_counts(cut["F"])
     assert np.all(counts == 2)
     assert euler_characteristic(cut["V"], cut["F"]) == 2
+    validate(cut["V"], cut["F"])  # and no triangle is degenerate
     # Every curve edge separates two labels, and each part is a disc whose boundary edges are curve edges: so a
     # part's boundary is exactly the curves around it.
     edge_faces = {}
@@ -71,7 +77,7 @@ def test_the_parts_cover_the_mesh_and_are_discs_bounded_by_the_curves(sphere_thi
         assert cut["face_labels"][a] != cut["face_labels"][b]
     for label in labels:
         Vp, Fp, used = part(cut, label)
-        _segrefine.cut(Vp, Fp, [], np.zeros(len(Vp), np.int32))  # validates: a manifold mesh, one fan per vertex
+        validate(Vp, Fp)
         assert euler_characteristic(Vp, Fp) == 1
         part_edges, part_counts = edges_with_counts(Fp)
         boundary = {tuple(sorted(used[e])) for e in part_edges[part_counts == 1]}

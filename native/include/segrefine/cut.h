@@ -12,19 +12,20 @@
 namespace segrefine {
 
 struct CutOptions {
-  // Snapping tolerance, relative (a fraction of an edge's parameter range or of a face's barycentric coordinates;
-  // default 1e-6). The rule, applied to each curve point in this order:
-  //  1. a point inside a face (a junction) with two barycentric coordinates below the tolerance moves to the corner
-  //     of the largest one; with one below it moves onto the opposite side (that coordinate set to 0, the other two
-  //     rescaled) and is then an edge point;
-  //  2. an edge point with t < tolerance moves to edges(e, 0), with t > 1 - tolerance to edges(e, 1);
-  //  3. the remaining points of one edge, sorted by t, form clusters in which consecutive points are closer than the
-  //     tolerance; each cluster becomes one point at its mean t. Points of one face whose barycentric coordinates all
-  //     differ by less than the tolerance from a cluster's first point join that cluster (at the mean).
-  // So new vertices are at least `snap_tolerance` (in t) from each other and from the corners along an edge, and
-  // inner points at least that far (in barycentric coordinates) from their face's sides: no triangle is degenerate.
-  // A point moves by at most tolerance times its edge's length (rule 3: times the cluster's extent); the areas
-  // therefore match the unsnapped curves' to about tolerance times an edge length times the snapped points' spread.
+  // Snapping distance d = snap_tolerance x the diagonal of V's bounding box (the scale of build_topology's
+  // zero-area floor, 1e-14 diagonal^2). The rule, applied to each curve point in this order:
+  //  1. a point inside a face (a junction) closer than d to two of its sides moves to their common corner; closer
+  //     than d to one side, it moves onto that side (its barycentric coordinate there set to 0, the other two
+  //     rescaled) and is then an edge point, shared with the face across;
+  //  2. an edge point closer than d to an end of its edge moves to that end (a vertex);
+  //  3. the remaining points of one edge, sorted along it, form clusters in which consecutive points are closer than
+  //     d; each cluster becomes one point at its mean t. Points inside one face closer than d to a cluster's first
+  //     point join that cluster (at the mean barycentric coordinates).
+  // So new vertices are at least d from each other and from the vertices along an edge, and inner points at least
+  // d from their face's sides: a new triangle has area at least about d^2 sin(theta) / 2, theta the smallest angle
+  // of its parent face, above build_topology's floor unless the parent has an angle below about a degree (at the
+  // default). A point moves by less than d (rule 3: by less than its cluster's extent), so areas match the
+  // unsnapped curves' to about d times an edge length per snapped point.
   double snap_tolerance = 1e-6;
 };
 
@@ -94,14 +95,16 @@ Eigen::MatrixXd interpolate_vertex_values(const CutResult& cut, const Eigen::Mat
 // corners (3 #F' by k), interpolated inside each parent face: values split at a corner stay split.
 Eigen::MatrixXd interpolate_corner_values(const CutResult& cut, const Eigen::MatrixXd& corner_values);
 
-// One segment of the cut mesh as a mesh of its own: its faces, and the vertices they use (renumbered in order of
-// first use). A vertex on a curve belongs to every part it bounds, so parts share no vertex ids.
+// One segment of a mesh (the cut mesh: V, F, face_labels of a CutResult) as a mesh of its own: its faces, and the
+// vertices they use (numbered in order of first use). A vertex on a curve belongs to every part it bounds, so parts
+// share no vertex ids; a vertex where the part pinches (its faces around it form several fans, e.g. where two curves
+// pass through one vertex) becomes one vertex per fan, so every part is a manifold mesh (build_topology accepts it).
 struct MeshPart {
   Vertices V;
   Faces F;
-  IntVector vertices;  // #V_part the cut mesh's vertex behind each part vertex
+  IntVector vertices;  // #V_part the cut mesh's vertex behind each part vertex (repeated at a pinch)
   IntVector faces;     // #F_part the cut mesh's face behind each part face
 };
-MeshPart extract_part(const CutResult& cut, int label);
+MeshPart extract_part(const Vertices& V, const Faces& F, const IntVector& face_labels, int label);
 
 }  // namespace segrefine
