@@ -1,10 +1,12 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """bpy <-> numpy: read meshes, segmentations and colours from Blender objects, write the refined outputs.
 
-Which mesh: the base mesh (`obj.data`), never the modifier-evaluated one. The outputs (vertex groups, the face
-attribute) are indexed by the base mesh's vertices and polygons, and modifiers that change topology (subdivision,
-decimate, remesh) would leave no way to map them back. Curves are computed on the base mesh and lie on it; apply the
-modifiers first to refine the shape you see.
+Which mesh (MESH_SOURCES): by default the evaluated mesh, modifiers applied (what the viewport shows), or the base
+mesh (`obj.data`). Both are read through `readable_mesh`, which takes Edit Mode's current state (Blender keeps it in
+a BMesh that `obj.data` does not show until the mode changes). The curves lie on the mesh that was refined. The face
+attribute and vertex groups belong to the base mesh: when modifiers keep the topology (deform modifiers) they are
+copied one to one, when they change it (subdivision, decimate, remesh) each base polygon takes the refined label of
+the evaluated surface nearest to its centre, each base vertex that of the nearest evaluated vertex.
 
 Outputs of a run on object OBJ (all new data; earlier outputs of OBJ are replaced):
 - curve object and curve data "OBJ_segrefine" (one POLY spline per boundary curve, object-space points, parented to
@@ -13,14 +15,17 @@ Outputs of a run on object OBJ (all new data; earlier outputs of OBJ are replace
 - the INT face attribute "segrefine_labels" on OBJ's mesh (refined label of each polygon).
 Nothing else of the scene changes: active object, selection, active vertex group and attribute are kept.
 """
+import contextlib
+
 import bpy
 import numpy as np
 
-from . import pipeline
+from . import mesh_check, pipeline
 
 LABEL_ATTRIBUTE = "segrefine_labels"
 GROUP_PREFIX = "segrefine_"
 OUTPUT_TAG = "segrefine_source"
+MESH_TAG = "segrefine_mesh"  # on the curve object: which mesh the run refined (mesh_description)
 
 # Segmentation sources: identifier, label, description (the panel's enum).
 SEGMENTATION_SOURCES = (
@@ -33,6 +38,11 @@ SEGMENTATION_SOURCES = (
     ("COLOUR_REGIONS", "Colour Regions", "Regions of similar colour in the chosen colour source"),
     ("CURVE", "Curve Region", "The region a closed curve object drawn on the surface encloses (the smaller side), "
      "the rest unlabelled"),
+)
+MESH_SOURCES = (
+    ("EVALUATED", "Evaluated", "The mesh the viewport shows: the object's modifiers applied (curves follow the "
+     "modified surface)"),
+    ("BASE", "Base Mesh", "The object's own mesh, without its modifiers"),
 )
 COLOUR_SOURCES = (
     ("NONE", "None", "No colours"),
@@ -48,26 +58,97 @@ class InputError(ValueError):
 # Reading -----------------------------------------------------------------------------------------------------------
 
 def _get(collection, attribute, dtype, count, width=1):
+    if len(collection) != count:  # foreach_get would leave the rest of the array as it found it
+        raise InputError("expected %d values of %r, the mesh holds %d (is it being edited?)"
+                         % (count, attribute, len(collection)))
     values = np.empty(count * width, dtype=dtype)
     collection.foreach_get(attribute, values)
     return values.reshape(count, width) if width > 1 else values
 
 
-def read_mesh(obj):
-    """MeshArrays of the base mesh of `obj`, triangulated through loop_triangles (object space)."""
+@contextlib.contextmanager
+def readable_mesh(obj, source='BASE'):
+    """The Blender mesh to read `obj` from, valid inside the `with` block: `obj.data` in Object Mode, else a copy that
+    holds Edit Mode's current state (edits, attributes, colours, materials), or the evaluated mesh with the
+    object's viewport modifiers applied (`source` 'EVALUATED'). Nothing of `obj` changes."""
     if obj is None or obj.type != 'MESH':
         raise InputError("segrefine needs a mesh object, not %s" % (obj.type if obj else "nothing"))
-    mesh = obj.data
+    if obj.mode == 'EDIT':
+        obj.update_from_editmode()
+    if source == 'EVALUATED':
+        depsgraph = bpy.context.evaluated_depsgraph_get()
+        owner = obj.evaluated_get(depsgraph)
+        mesh = owner.to_mesh(preserve_all_data_layers=True, depsgraph=depsgraph)
+    elif obj.mode == 'EDIT':
+        owner = obj
+        mesh = obj.to_mesh()
+    else:
+        yield obj.data
+        return
+    try:
+        yield mesh
+    finally:
+        owner.to_mesh_clear()
+
+
+def active_modifiers(obj):
+    """Names of the modifiers that shape what the viewport shows (in Edit Mode: those shown there)."""
+    in_edit_mode = obj.mode == 'EDIT'
+    return tuple(modifier.name for modifier in obj.modifiers
+                 if modifier.show_viewport and (modifier.show_in_editmode or not in_edit_mode))
+
+
+def _same_topology(obj, mesh):
+    base = obj.data
+    if mesh is base:
+        return True
+    if (len(mesh.vertices), len(mesh.polygons), len(mesh.loops)) != (len(base.vertices), len(base.polygons),
+                                                                      len(base.loops)):
+        return False
+    return bool((_get(mesh.loops, "vertex_index", np.int32, len(mesh.loops))
+                 == _get(base.loops, "vertex_index", np.int32, len(base.loops))).all())
+
+
+def read_mesh(obj, mesh=None, source='BASE'):
+    """MeshArrays of `obj` (its base mesh, or `mesh` read through readable_mesh with that `source`), triangulated
+    through loop_triangles (object space), with the polygons that this triangulation alone makes unusable split
+    again (mesh_check.repair_triangulation; a MeshError names what cannot be refined)."""
+    if mesh is None:
+        with readable_mesh(obj, source) as mesh:
+            return read_mesh(obj, mesh, source)
     if len(mesh.polygons) == 0:
-        raise InputError("mesh %r has no faces" % mesh.name)
+        raise InputError("mesh %r has no faces" % obj.data.name)
     mesh.calc_loop_triangles()
     triangle_count = len(mesh.loop_triangles)
     V = _get(mesh.vertices, "co", np.float32, len(mesh.vertices), 3).astype(np.float64)
     F = _get(mesh.loop_triangles, "vertices", np.int32, triangle_count, 3)
     triangle_loops = _get(mesh.loop_triangles, "loops", np.int32, triangle_count, 3)
     triangle_polygons = _get(mesh.loop_triangles, "polygon_index", np.int32, triangle_count)
+    evaluated = source == 'EVALUATED'
+    base_topology = _same_topology(obj, mesh) if evaluated else True
+    where = "" if base_topology else " of the evaluated mesh (modifiers %s)" % ", ".join(active_modifiers(obj))
+    try:
+        F, triangle_loops = mesh_check.repair_triangulation(
+            V, F, triangle_polygons, triangle_loops, _get(mesh.loops, "vertex_index", np.int32, len(mesh.loops)),
+            _get(mesh.polygons, "loop_start", np.int32, len(mesh.polygons)),
+            _get(mesh.edges, "vertices", np.int32, len(mesh.edges), 2))
+    except mesh_check.MeshError as error:
+        message = str(error).replace(" (", where + " (", 1) if where else str(error)
+        raise mesh_check.MeshError(message + "; the panel's Select Problems selects them", error.polygons,
+                                   error.edges, error.vertices) from error
     return pipeline.MeshArrays(V=V, F=F, triangle_polygons=triangle_polygons, triangle_loops=triangle_loops,
-                               polygon_count=len(mesh.polygons))
+                               polygon_count=len(mesh.polygons), source="evaluated" if evaluated else "base",
+                               base_topology=base_topology, modifiers=active_modifiers(obj) if evaluated else ())
+
+
+def mesh_description(mesh_arrays):
+    """Which mesh a run refined, in a few words for the result line and the panel."""
+    if mesh_arrays.source != "evaluated":
+        return "base mesh"
+    if not mesh_arrays.modifiers:
+        return "evaluated mesh (no modifiers)"
+    return "evaluated mesh (%s%s)" % (", ".join(mesh_arrays.modifiers),
+                                      "" if mesh_arrays.base_topology else "; labels mapped to the base mesh")
 
 
 def _face_attribute(mesh, name, kinds=('INT', 'BOOLEAN')):
@@ -89,9 +170,13 @@ def _attribute_values(attribute, count):
 
 
 def read_face_labels(obj, source, attribute_name="", vertex_group="", colour_source="NONE", colour_attribute="",
-                     image=None, region_curve=None):
-    """Per-polygon int32 labels of `obj` from `source` (one of SEGMENTATION_SOURCES); -1 = unlabelled."""
-    mesh = obj.data
+                     image=None, region_curve=None, mesh=None, mesh_arrays=None):
+    """Per-polygon int32 labels of `obj` from `source` (one of SEGMENTATION_SOURCES); -1 = unlabelled. Read from
+    `mesh` (see readable_mesh; default: the base mesh, Edit Mode's state included) and `mesh_arrays` its read_mesh."""
+    if mesh is None:
+        with readable_mesh(obj) as mesh:
+            return read_face_labels(obj, source, attribute_name, vertex_group, colour_source, colour_attribute,
+                                    image, region_curve, mesh)
     count = len(mesh.polygons)
     if source == 'FACE_MAPS':
         layers = getattr(mesh, "face_maps", None)  # Blender < 4.0
@@ -121,8 +206,6 @@ def read_face_labels(obj, source, attribute_name="", vertex_group="", colour_sou
             raise InputError("mesh %r has no sculpt face sets" % mesh.name)
         return _attribute_values(attribute, count)
     if source == 'SELECTION':
-        if obj.mode == 'EDIT':
-            obj.update_from_editmode()
         selected = np.zeros(count, dtype=bool)
         mesh.polygons.foreach_get("select", selected)
         if not selected.any():
@@ -132,18 +215,18 @@ def read_face_labels(obj, source, attribute_name="", vertex_group="", colour_sou
         group = obj.vertex_groups.get(vertex_group) if vertex_group else None
         if group is None:
             raise InputError("object %r has no vertex group %r" % (obj.name, vertex_group))
-        weights = vertex_group_weights(obj, group.index)
+        weights = vertex_group_weights(obj, group.index, mesh)
         polygon_vertices = _get(mesh.loops, "vertex_index", np.int32, len(mesh.loops))
         polygon_starts = _get(mesh.polygons, "loop_start", np.int32, count)
         return pipeline.face_labels_from_vertex_weights(weights, polygon_vertices, polygon_starts)
     if source == 'COLOUR_REGIONS':
-        colours = read_colours(obj, read_mesh(obj), colour_source, colour_attribute, image)
+        colours = read_colours(obj, mesh_arrays or read_mesh(obj, mesh), colour_source, colour_attribute, image, mesh)
         if colours is None:
             raise InputError("colour regions need a colour source (a colour attribute or an image)")
-        face_colours = face_colours_from(obj, colours)
+        face_colours = face_colours_from(obj, colours, mesh)
         return pipeline.labels_from_colours(face_colours)
     if source == 'CURVE':
-        return curve_region_labels(obj, region_curve)
+        return curve_region_labels(obj, region_curve, mesh_arrays or read_mesh(obj, mesh))
     raise InputError("unknown segmentation source %r" % source)
 
 
@@ -169,7 +252,7 @@ def curve_loops(curve_object, matrix):
     return loops
 
 
-def curve_region_labels(obj, curve_object):
+def curve_region_labels(obj, curve_object, arrays=None):
     """Per-polygon labels of the region(s) that the splines of `curve_object` enclose on `obj`: 0 inside, -1 outside.
     Each spline is a closed loop (cyclic or not), mapped into obj's local space; several splines give the union."""
     if curve_object is None:
@@ -178,7 +261,7 @@ def curve_region_labels(obj, curve_object):
         raise InputError("%r is a %s, not a curve object" % (curve_object.name, curve_object.type.lower()))
     if len(curve_object.data.splines) == 0:
         raise InputError("curve %r has no splines" % curve_object.name)
-    arrays = read_mesh(obj)
+    arrays = arrays or read_mesh(obj)
     inside = np.zeros(len(arrays.F), dtype=bool)
     for index, points in enumerate(curve_loops(curve_object, obj.matrix_world.inverted())):
         try:
@@ -189,19 +272,20 @@ def curve_region_labels(obj, curve_object):
                                                   pipeline.triangle_areas(arrays.V, arrays.F), arrays.polygon_count)
 
 
-def vertex_group_weights(obj, group_index):
-    """Weights (n,) of vertex group `group_index`, 0 where a vertex is not in it."""
-    weights = np.zeros(len(obj.data.vertices))
-    for vertex in obj.data.vertices:
+def vertex_group_weights(obj, group_index, mesh=None):
+    """Weights (n,) of vertex group `group_index` on `mesh` (default: obj.data), 0 where a vertex is not in it."""
+    mesh = obj.data if mesh is None else mesh
+    weights = np.zeros(len(mesh.vertices))
+    for vertex in mesh.vertices:
         for element in vertex.groups:
             if element.group == group_index:
                 weights[vertex.index] = element.weight
     return weights
 
 
-def face_colours_from(obj, colours):
-    """Mean sRGB colour of each polygon from read_colours' result."""
-    mesh = obj.data
+def face_colours_from(obj, colours, mesh=None):
+    """Mean sRGB colour of each polygon of `mesh` (default: obj.data) from read_colours' result."""
+    mesh = obj.data if mesh is None else mesh
     count = len(mesh.polygons)
     starts = _get(mesh.polygons, "loop_start", np.int32, count)
     if "vertex_colours" in colours:
@@ -213,13 +297,16 @@ def face_colours_from(obj, colours):
     return np.add.reduceat(per_loop, starts, axis=0) / totals[:, None]
 
 
-def read_colours(obj, mesh_arrays, source, attribute_name="", image=None):
+def read_colours(obj, mesh_arrays, source, attribute_name="", image=None, mesh=None):
     """Colours for the core, sRGB 0-1: {"vertex_colours": (n, 3)} or {"corner_colours": (m, 3, 3), "loop_colours":
     (loops, 3)}; None when `source` is 'NONE'. Blender's colour attributes are scene-linear (byte ones are stored as
-    sRGB bytes but read back linear), so both kinds go through the sRGB transfer function."""
-    mesh = obj.data
+    sRGB bytes but read back linear), so both kinds go through the sRGB transfer function. Read from `mesh` (see
+    readable_mesh; default: the base mesh, Edit Mode's state included), which `mesh_arrays` was read from."""
     if source == 'NONE':
         return None
+    if mesh is None:
+        with readable_mesh(obj) as mesh:
+            return read_colours(obj, mesh_arrays, source, attribute_name, image, mesh)
     if source == 'ATTRIBUTE':
         attribute = mesh.attributes.get(attribute_name) if attribute_name else None
         if attribute is None:
@@ -336,11 +423,46 @@ def build_material(name, colour):
     return material
 
 
+def check_writable(obj, mesh_arrays, result):
+    """InputError unless `result` still fits obj's base mesh (it may have been edited while the core ran)."""
+    mesh = obj.data
+    if mesh_arrays.base_topology and (len(mesh.polygons), len(mesh.vertices)) != (
+            len(result.polygon_labels), len(result.vertex_labels)):
+        raise InputError("mesh %r changed while it was refined (%d polygons, %d vertices now, %d and %d before); run "
+                         "again" % (mesh.name, len(mesh.polygons), len(mesh.vertices), len(result.polygon_labels),
+                                    len(result.vertex_labels)))
+
+
+def base_mesh_labels(obj, mesh_arrays, result):
+    """(polygon labels, vertex labels) of obj's base mesh from a result on `mesh_arrays`: the same arrays when it has
+    the base topology, else each base polygon takes the refined label of the evaluated triangle nearest to its centre
+    and each base vertex that of the nearest evaluated vertex."""
+    if mesh_arrays.base_topology:
+        return result.polygon_labels, result.vertex_labels
+    from mathutils.bvhtree import BVHTree
+    from mathutils.kdtree import KDTree
+    mesh = obj.data
+    triangle_labels = np.asarray(result.polygon_labels)[mesh_arrays.triangle_polygons]
+    tree = BVHTree.FromPolygons(mesh_arrays.V.tolist(), mesh_arrays.F.tolist(), all_triangles=True)
+    centres = _get(mesh.polygons, "center", np.float32, len(mesh.polygons), 3)
+    polygon_labels = np.array([triangle_labels[tree.find_nearest(centre)[2]] for centre in centres.tolist()],
+                              dtype=np.int32)
+    kd = KDTree(len(mesh_arrays.V))
+    for index, point in enumerate(mesh_arrays.V.tolist()):
+        kd.insert(point, index)
+    kd.balance()
+    co = _get(mesh.vertices, "co", np.float32, len(mesh.vertices), 3)
+    vertex_labels = np.asarray(result.vertex_labels, dtype=np.int32)[[kd.find(point)[1] for point in co.tolist()]]
+    return polygon_labels, vertex_labels
+
+
 def write_outputs(obj, mesh_arrays, result, curve_thickness=0.15, colour=(0.05, 0.25, 1.0)):
-    """Replace `obj`'s earlier outputs with the outputs of `result` (pipeline.RefineResult). All or nothing: if
-    building fails half-way, what was built is removed again and the old outputs stay."""
+    """Replace `obj`'s earlier outputs with the outputs of `result` (pipeline.RefineResult) on `mesh_arrays` (the
+    mesh that was refined: base or evaluated). All or nothing: if building fails half-way, what was built is removed
+    again and the old outputs stay."""
     created = []
     mesh = obj.data
+    polygon_labels, vertex_labels = base_mesh_labels(obj, mesh_arrays, result)
     try:
         name = output_name(obj)
         curve = build_curve_data(name, result.curves, curve_thickness * mean_edge_length(mesh_arrays))
@@ -357,6 +479,7 @@ def write_outputs(obj, mesh_arrays, result, curve_thickness=0.15, colour=(0.05, 
     # From here on only steps that cannot fail on valid data: the old outputs go, the new ones are attached.
     remove_outputs(obj)
     curve_object[OUTPUT_TAG] = obj.name
+    curve_object[MESH_TAG] = mesh_description(mesh_arrays)
     curve_object.parent = obj
     curve_object.matrix_parent_inverse.identity()
     curve_object.name = name
@@ -365,7 +488,7 @@ def write_outputs(obj, mesh_arrays, result, curve_thickness=0.15, colour=(0.05, 
     for collection in (obj.users_collection or (bpy.context.scene.collection,)):
         collection.objects.link(curve_object)
     active_index = obj.vertex_groups.active_index
-    labels = np.asarray(result.vertex_labels)
+    labels = np.asarray(vertex_labels)
     for label in np.unique(labels[labels >= 0]):
         group = obj.vertex_groups.new(name="%s%d" % (GROUP_PREFIX, label))
         group.add(np.flatnonzero(labels == label).tolist(), 1.0, 'REPLACE')
@@ -373,7 +496,7 @@ def write_outputs(obj, mesh_arrays, result, curve_thickness=0.15, colour=(0.05, 
         obj.vertex_groups.active_index = active_index
     active_attribute = mesh.attributes.active_index if hasattr(mesh.attributes, "active_index") else None
     attribute = mesh.attributes.new(LABEL_ATTRIBUTE, 'INT', 'FACE')
-    attribute.data.foreach_set("value", np.ascontiguousarray(result.polygon_labels, dtype=np.int32))
+    attribute.data.foreach_set("value", np.ascontiguousarray(polygon_labels, dtype=np.int32))
     if active_attribute is not None:
         mesh.attributes.active_index = active_attribute
     mesh.update()
@@ -389,3 +512,48 @@ def world_points(curve_object):
         co[:, 3] = 1.0
         points.append((co @ matrix.T)[:, :3])
     return np.concatenate(points) if points else np.zeros((0, 3))
+
+
+def last_run_mesh(obj):
+    """mesh_description of obj's latest run (from its curve object), or None."""
+    curve_objects = find_outputs(obj)[0] if obj is not None and obj.type == 'MESH' else []
+    return curve_objects[0].get(MESH_TAG) if curve_objects else None
+
+
+def mesh_problem(obj, source='BASE'):
+    """(MeshError or None, MeshArrays or None): what keeps `obj` (read from `source`) from being refined."""
+    try:
+        return None, read_mesh(obj, source=source)
+    except mesh_check.MeshError as error:
+        with readable_mesh(obj, source) as mesh:
+            error.base_topology = source != 'EVALUATED' or _same_topology(obj, mesh)
+        return error, None
+
+
+def select_elements(obj, polygons=(), edges=(), vertices=()):
+    """Select exactly these polygons, edges and vertices of obj's base mesh (with the edges and vertices of the
+    polygons and the vertices of the edges, as Edit Mode does), leaving obj in Edit Mode to show them."""
+    if obj.mode == 'EDIT':
+        bpy.ops.object.mode_set(mode='OBJECT')
+    mesh = obj.data
+    polygon_select = np.zeros(len(mesh.polygons), dtype=bool)
+    polygon_select[list(polygons)] = True
+    edge_select = np.zeros(len(mesh.edges), dtype=bool)
+    edge_select[list(edges)] = True
+    vertex_select = np.zeros(len(mesh.vertices), dtype=bool)
+    vertex_select[list(vertices)] = True
+    totals = _get(mesh.polygons, "loop_total", np.int32, len(mesh.polygons))
+    loop_edges = _get(mesh.loops, "edge_index", np.int32, len(mesh.loops))
+    loop_vertices = _get(mesh.loops, "vertex_index", np.int32, len(mesh.loops))
+    chosen_loops = np.repeat(polygon_select, totals)
+    edge_select[loop_edges[chosen_loops]] = True
+    vertex_select[loop_vertices[chosen_loops]] = True
+    edge_vertices = _get(mesh.edges, "vertices", np.int32, len(mesh.edges), 2)
+    vertex_select[edge_vertices[edge_select].ravel()] = True
+    mesh.polygons.foreach_set("select", polygon_select)
+    mesh.edges.foreach_set("select", edge_select)
+    mesh.vertices.foreach_set("select", vertex_select)
+    mesh.update()
+    bpy.context.view_layer.objects.active = obj
+    obj.select_set(True)
+    bpy.ops.object.mode_set(mode='EDIT')

@@ -12,7 +12,7 @@ import bpy
 import numpy as np
 from bpy.props import BoolProperty, StringProperty
 
-from . import blender_io, native, pipeline, properties
+from . import blender_io, mesh_check, native, pipeline, properties
 
 # What the running modal operator shows; read by the panel and the UI test.
 modal_state = {"running": False, "object": "", "fraction": 0.0, "preview_updates": 0, "preview_points": 0,
@@ -20,27 +20,50 @@ modal_state = {"running": False, "object": "", "fraction": 0.0, "preview_updates
 
 
 class Job:
-    """One object's inputs, ready for the core (built in the main thread: bpy is not thread-safe)."""
+    """One object's inputs, ready for the core (built in the main thread: bpy is not thread-safe).
+
+    `mesh` is the mesh read (settings["mesh_source"]: evaluated or base; object space, Blender's indices); the core
+    refines it in the world-space metric (mesh_check.metric_matrix) without its loose vertices, and `result` comes
+    back in `mesh`'s terms (object-space curves, a label for every vertex)."""
 
     def __init__(self, obj, settings):
         self.object = obj
         self.name = obj.name
-        self.mesh = blender_io.read_mesh(obj)
-        colours = blender_io.read_colours(obj, self.mesh, settings["colour_source"], settings["colour_attribute"],
-                                          settings["image"])
+        mesh_source = settings.get("mesh_source", 'EVALUATED')
+        with blender_io.readable_mesh(obj, mesh_source) as mesh:
+            self.mesh = blender_io.read_mesh(obj, mesh, mesh_source)
+            colours = blender_io.read_colours(obj, self.mesh, settings["colour_source"],
+                                              settings["colour_attribute"], settings["image"], mesh)
+            self.polygon_labels = blender_io.read_face_labels(
+                obj, settings["segmentation_source"], settings["attribute_name"], settings["vertex_group"],
+                settings["colour_source"], settings["colour_attribute"], settings["image"],
+                settings.get("region_curve"), mesh, self.mesh)
         self.vertex_colours = colours.get("vertex_colours") if colours else None
         self.corner_colours = colours.get("corner_colours") if colours else None
-        self.polygon_labels = blender_io.read_face_labels(
-            obj, settings["segmentation_source"], settings["attribute_name"], settings["vertex_group"],
-            settings["colour_source"], settings["colour_attribute"], settings["image"], settings.get("region_curve"))
+        self.core_mesh = mesh_check.CoreMesh(self.mesh, mesh_check.metric_matrix(obj.matrix_world))
         self.options = properties.refine_options(settings)
         self.thickness = settings["curve_thickness"]
         self.result = None
 
     def run(self, progress=None):
-        self.result = pipeline.refine_mesh(self.mesh, self.polygon_labels, self.options, self.vertex_colours,
-                                           self.corner_colours, progress)
+        core = self.core_mesh
+        if progress is not None:
+            user_progress = progress
+
+            def progress(fraction, curves):  # the preview draws object-space curves
+                return user_progress(fraction, core.object_curves(curves))
+        try:
+            result = pipeline.refine_mesh(core.mesh, self.polygon_labels, self.options,
+                                          core.vertex_values(self.vertex_colours), self.corner_colours, progress)
+        except ValueError as error:
+            raise type(error)(core.core_message(str(error))) from error
+        self.result = core.object_result(result)
         return self.result
+
+    def line(self):
+        """The result line: the run's report and which mesh it refined."""
+        return "%s, %s" % (pipeline.report_line(self.name, self.result.report),
+                           blender_io.mesh_description(self.mesh))
 
 
 def target_objects(context, settings, names=""):
@@ -100,6 +123,8 @@ def refine_objects(jobs, progress_factory=printing_progress):
 
 def write_all(context, jobs):
     """Write every job's outputs (switching out of edit mode while writing, as mesh data is only ours there)."""
+    for job in jobs:
+        blender_io.check_writable(job.object, job.mesh, job.result)
     in_edit_mode = context.mode == 'EDIT_MESH'
     if in_edit_mode:
         bpy.ops.object.mode_set(mode='OBJECT')
@@ -117,7 +142,7 @@ def run_synchronously(context, objects, settings):
     refine_objects(jobs)
     write_all(context, jobs)
     for job in jobs:
-        print(pipeline.report_line(job.name, job.result.report), flush=True)
+        print(job.line(), flush=True)
     return jobs
 
 
@@ -170,7 +195,7 @@ class SEGREFINE_OT_refine(bpy.types.Operator):
             return {'CANCELLED'}
         reports = [job.result.report for job in jobs]
         self.report({pipeline.report_level(reports)},
-                    "; ".join(pipeline.report_line(job.name, job.result.report) for job in jobs))
+                    "; ".join(job.line() for job in jobs))
         return {'FINISHED'}
 
     def invoke(self, context, event):
@@ -261,7 +286,7 @@ class SEGREFINE_OT_refine(bpy.types.Operator):
             write_all(context, self._jobs)
         except _expected_errors() as error:
             return self._finish(context, {'CANCELLED'}, ('ERROR', _message(error)))
-        line = "; ".join(pipeline.report_line(job.name, job.result.report) for job in self._jobs)
+        line = "; ".join(job.line() for job in self._jobs)
         level = pipeline.report_level([job.result.report for job in self._jobs])
         return self._finish(context, {'FINISHED'}, (level, line))
 
@@ -327,6 +352,18 @@ class SEGREFINE_OT_refine(bpy.types.Operator):
         modal_state["draws"] += 1
 
 
+def poll_active_mesh(cls, context, modes):
+    """An operator's poll: the active object is a mesh and the context mode one of `modes`."""
+    obj = context.active_object
+    if obj is None or obj.type != 'MESH':
+        cls.poll_message_set("Select a mesh object")
+        return False
+    if context.mode not in modes:
+        cls.poll_message_set("Switch to Object Mode" if modes == ('OBJECT',) else "Switch to Object or Edit Mode")
+        return False
+    return True
+
+
 class SEGREFINE_OT_auto_segment(bpy.types.Operator):
     bl_idname = "segrefine.auto_segment"
     bl_label = "Auto-segment"
@@ -336,14 +373,7 @@ class SEGREFINE_OT_auto_segment(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        obj = context.active_object
-        if obj is None or obj.type != 'MESH':
-            cls.poll_message_set("Select a mesh object")
-            return False
-        if context.mode != 'OBJECT':
-            cls.poll_message_set("Switch to Object Mode")
-            return False
-        return True
+        return poll_active_mesh(cls, context, ('OBJECT',))
 
     def execute(self, context):
         settings = context.scene.segrefine
@@ -386,6 +416,38 @@ def auto_segment(obj, clusters=5, smoothing=0.26):
     return labels
 
 
-classes = (SEGREFINE_OT_refine, SEGREFINE_OT_auto_segment)
+class SEGREFINE_OT_select_problems(bpy.types.Operator):
+    bl_idname = "segrefine.select_problems"
+    bl_label = "Select Problems"
+    bl_description = ("Select the polygons, edges and vertices that keep the active mesh from being refined (zero-area "
+                      "polygons, edges of more than two faces, vertices where separate fans meet) and enter Edit Mode")
+    bl_options = {'REGISTER', 'UNDO'}
+
+    @classmethod
+    def poll(cls, context):
+        return poll_active_mesh(cls, context, ('OBJECT', 'EDIT_MESH'))
+
+    def execute(self, context):
+        obj = context.active_object
+        source = context.scene.segrefine.mesh_source
+        try:
+            error, _ = blender_io.mesh_problem(obj, source)
+        except _expected_errors() as failure:
+            self.report({'ERROR'}, _message(failure))
+            return {'CANCELLED'}
+        if error is None:
+            self.report({'INFO'}, "segrefine: %s has nothing that keeps it from being refined" % obj.name)
+            return {'FINISHED'}
+        if not error.base_topology:
+            self.report({'WARNING'}, "segrefine: %s: %s; these are elements of the evaluated mesh, which cannot be "
+                                     "selected: apply the modifiers, or set Mesh to Base Mesh" % (obj.name, error))
+            return {'CANCELLED'}
+        blender_io.select_elements(obj, error.polygons, error.edges, error.vertices)
+        self.report({'WARNING'}, "segrefine: %s: selected %d polygons, %d edges, %d vertices: %s"
+                    % (obj.name, len(error.polygons), len(error.edges), len(error.vertices), error))
+        return {'FINISHED'}
+
+
+classes = (SEGREFINE_OT_refine, SEGREFINE_OT_auto_segment, SEGREFINE_OT_select_problems)
 
 register, unregister = bpy.utils.register_classes_factory(classes)

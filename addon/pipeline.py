@@ -284,12 +284,17 @@ def region_from_polyline(V, F, points):
 @dataclass
 class MeshArrays:
     """A mesh as the core sees it: V (n, 3) float64 in object space, F (m, 3) int32 triangles, and for each triangle
-    its polygon and its three loops (corners) in the Blender mesh."""
+    its polygon and its three loops (corners) in the Blender mesh. `source` says which Blender mesh it is ("base":
+    obj.data, "evaluated": modifiers applied); `base_topology` is False when modifiers changed the topology, so that
+    its vertices and polygons are not those of obj.data."""
     V: np.ndarray
     F: np.ndarray
     triangle_polygons: np.ndarray
     triangle_loops: np.ndarray
     polygon_count: int
+    source: str = "base"
+    base_topology: bool = True
+    modifiers: tuple = ()
 
 
 @dataclass

@@ -34,6 +34,10 @@ class SegrefineSettings(bpy.types.PropertyGroup):
         name="Curve", type=bpy.types.Object, poll=lambda self, obj: obj.type == 'CURVE',
         description="A closed curve drawn on the surface; the region it encloses (the smaller side) is the initial "
                     "region, the rest unlabelled (use the balloon to grow or shrink it)")
+    mesh_source: EnumProperty(
+        name="Mesh", description="Which mesh to refine: the evaluated one (modifiers applied, what the viewport "
+        "shows) or the object's base mesh. Either way lengths are measured in world space (the object's scale "
+        "applied)", items=blender_io.MESH_SOURCES, default='EVALUATED')
     criterion: EnumProperty(name="Criterion", description="What the boundaries are attracted to",
                             items=CRITERIA, default='CONCAVITY')
     scheme: EnumProperty(name="Scheme", description="Time stepping of the flow", items=SCHEMES,
@@ -67,7 +71,7 @@ class SegrefineSettings(bpy.types.PropertyGroup):
 SETTING_NAMES = ("segmentation_source", "attribute_name", "vertex_group", "colour_source", "colour_attribute",
                  "image", "criterion", "scheme", "band_rings", "reinit_interval", "max_steps", "gamma", "balloon",
                  "keep_segments", "all_selected", "curve_thickness", "live_preview", "auto_segments",
-                 "auto_smoothing", "region_curve")
+                 "auto_smoothing", "region_curve", "mesh_source")
 
 
 def default_settings():
@@ -77,7 +81,8 @@ def default_settings():
             "band_rings": _defaults["band_rings"], "reinit_interval": _defaults["reinit_interval"],
             "max_steps": _defaults["max_steps"], "gamma": _defaults["gamma"], "balloon": _defaults["balloon"],
             "keep_segments": _defaults["keep_segments"], "all_selected": False, "curve_thickness": 0.15,
-            "live_preview": True, "auto_segments": 5, "auto_smoothing": 0.26, "region_curve": None}
+            "live_preview": True, "auto_segments": 5, "auto_smoothing": 0.26, "region_curve": None,
+            "mesh_source": 'EVALUATED'}
 
 
 def settings_dict(settings):

@@ -2,7 +2,7 @@
 """The View3D sidebar tab "segrefine"."""
 import bpy
 
-from . import native, operators
+from . import blender_io, native, operators
 
 
 class SegrefinePanelMixin:
@@ -42,6 +42,18 @@ class SEGREFINE_PT_main(SegrefinePanelMixin, bpy.types.Panel):
         layout.operator("segrefine.auto_segment", icon='MOD_EXPLODE')
 
         column = layout.column(align=True)
+        column.prop(settings, "mesh_source")
+        if obj is not None and mesh is not None:
+            modifiers = blender_io.active_modifiers(obj)
+            if settings.mesh_source == 'EVALUATED' and modifiers:
+                column.label(text="Modifiers applied: " + ", ".join(modifiers), icon='MODIFIER')
+            elif settings.mesh_source == 'BASE' and modifiers:
+                column.label(text="Modifiers ignored: " + ", ".join(modifiers), icon='INFO')
+            last = blender_io.last_run_mesh(obj)
+            if last:
+                column.label(text="Last run: " + last, icon='CHECKMARK')
+
+        column = layout.column(align=True)
         column.prop(settings, "criterion")
         column.prop(settings, "colour_source")
         if settings.colour_source == 'ATTRIBUTE':
@@ -63,6 +75,7 @@ class SEGREFINE_PT_main(SegrefinePanelMixin, bpy.types.Panel):
                 layout.progress(factor=operators.modal_state["fraction"], type='BAR')
         else:
             row.operator("segrefine.refine", icon='PLAY')
+            layout.operator("segrefine.select_problems", icon='VIEWZOOM')
             row = layout.row(align=True)
             row.operator("segrefine.cut", text="Cut into Objects", icon='MOD_EXPLODE').mode = 'OBJECTS'
             row.operator("segrefine.cut", text="Cut Mesh", icon='MOD_BOOLEAN').mode = 'MESH'
