@@ -75,12 +75,11 @@ def readable_mesh(obj, source='BASE'):
         raise InputError("segrefine needs a mesh object, not %s" % (obj.type if obj else "nothing"))
     if obj.mode == 'EDIT':
         obj.update_from_editmode()
-    if source == 'EVALUATED':
-        depsgraph = bpy.context.evaluated_depsgraph_get()
-        owner = obj.evaluated_get(depsgraph)
+    depsgraph = bpy.context.evaluated_depsgraph_get() if source == 'EVALUATED' else None
+    owner = obj.evaluated_get(depsgraph) if depsgraph is not None else obj
+    if owner.is_evaluated:  # not so for an object outside the view layer: it has no evaluated mesh
         mesh = owner.to_mesh(preserve_all_data_layers=True, depsgraph=depsgraph)
     elif obj.mode == 'EDIT':
-        owner = obj
         mesh = obj.to_mesh()
     else:
         yield obj.data

@@ -209,6 +209,28 @@ def test_quad_whose_triangulation_doubles_an_edge_is_split_the_other_way(addon, 
     assert {frozenset(t) for t in quad.tolist()} == {frozenset((0, 1, 3)), frozenset((1, 2, 3))}
 
 
+def test_quad_with_a_zero_area_triangle_is_split_the_other_way(addon, scene):
+    grid = grid_object(segments=8, wave=0.0)
+    mesh = grid.data
+    target = 27  # an inner quad
+    corners = list(mesh.polygons[target].vertices)
+    mesh.vertices[corners[1]].co = (mesh.vertices[corners[0]].co + mesh.vertices[corners[2]].co) / 2
+    mesh.update()
+    mesh.calc_loop_triangles()
+    assert min(t.area for t in mesh.loop_triangles) < 1e-9  # Blender splits the quad along corners 0-2
+    arrays = addon.blender_io.read_mesh(grid)
+    areas = addon.pipeline.triangle_areas(arrays.V, arrays.F)
+    assert areas.min() > 1e-3
+    assert {frozenset(t) for t in arrays.F[arrays.triangle_polygons == target].tolist()} == {
+        frozenset((corners[0], corners[1], corners[3])), frozenset((corners[1], corners[2], corners[3]))}
+    extent = arrays.V.max(axis=0) - arrays.V.min(axis=0)
+    assert np.isclose(areas.sum(), extent[0] * extent[1])  # the same surface: the flat square
+    set_face_int_attribute(grid, "parts", (polygon_centres(grid)[:, 0] > 0).astype(np.int32))
+    use_attribute(scene)
+    job = run(addon, grid)
+    assert world_surface_distance(job.mesh, grid.matrix_world, curve_world_points(addon, grid)).max() < 1e-5
+
+
 def collapsed_quad_grid():
     """A flat grid where one quad's corners were moved onto one line (a zero-area face)."""
     grid = grid_object(segments=6, wave=0.0)
