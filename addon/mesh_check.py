@@ -85,50 +85,46 @@ def ear_clip(points, forbidden, floor):
     u /= np.linalg.norm(u)
     v = np.cross(normal, u)
     flat = np.stack([points @ u, points @ v], axis=1)
-    remaining = list(range(k))
+    remaining = np.arange(k)
     triangles = []
 
-    def cross(a, b, c):
-        return (flat[b, 0] - flat[a, 0]) * (flat[c, 1] - flat[a, 1]) - (flat[b, 1] - flat[a, 1]) * (flat[c, 0] -
-                                                                                                     flat[a, 0])
+    def cross(a, b, c):  # twice the signed area of (a, b, c) in the plane; index arrays broadcast
+        return ((flat[b, 0] - flat[a, 0]) * (flat[c, 1] - flat[a, 1])
+                - (flat[b, 1] - flat[a, 1]) * (flat[c, 0] - flat[a, 0]))
 
-    def smallest_angle(a, b, c):
-        angles = []
+    def smallest_angles(a, b, c):
+        smallest = np.full(len(a), np.pi)
         for x, y, z in ((a, b, c), (b, c, a), (c, a, b)):
             e1, e2 = points[y] - points[x], points[z] - points[x]
-            angles.append(np.arccos(np.clip(e1 @ e2 / (np.linalg.norm(e1) * np.linalg.norm(e2)), -1.0, 1.0)))
-        return min(angles)
+            cosine = np.einsum("ij,ij->i", e1, e2) / (np.linalg.norm(e1, axis=1) * np.linalg.norm(e2, axis=1))
+            smallest = np.minimum(smallest, np.arccos(np.clip(cosine, -1.0, 1.0)))
+        return smallest
 
     while len(remaining) > 3:
-        best, best_quality = None, -1.0
-        count = len(remaining)
-        for position in range(count):
-            a, b, c = remaining[position - 1], remaining[position], remaining[(position + 1) % count]
-            if cross(a, b, c) <= 0.0 or triangle_areas(points, np.array([[a, b, c]]))[0] <= floor:
+        a, b, c = np.roll(remaining, 1), remaining, np.roll(remaining, -1)
+        convex = (cross(a, b, c) > 0.0) & (triangle_areas(points, np.stack([a, b, c], axis=1)) > floor)
+        candidates = np.flatnonzero(convex)
+        candidates = candidates[np.argsort(-smallest_angles(a[candidates], b[candidates], c[candidates]),
+                                           kind="stable")]
+        chosen = None
+        for position in candidates.tolist():
+            ear = int(a[position]), int(b[position]), int(c[position])
+            if forbidden(ear[0], ear[2]):
                 continue
-            if forbidden(a, c):
-                continue
-            inside = False
-            for other in remaining:
-                if other in (a, b, c):
-                    continue
-                if cross(a, b, other) >= 0.0 and cross(b, c, other) >= 0.0 and cross(c, a, other) >= 0.0:
-                    inside = True
-                    break
-            if inside:
-                continue
-            quality = smallest_angle(a, b, c)
-            if quality > best_quality:
-                best, best_quality = position, quality
-        if best is None:
+            others = remaining[(remaining != ear[0]) & (remaining != ear[1]) & (remaining != ear[2])]
+            inside = ((cross(ear[0], ear[1], others) >= 0.0) & (cross(ear[1], ear[2], others) >= 0.0)
+                      & (cross(ear[2], ear[0], others) >= 0.0))
+            if not inside.any():
+                chosen = ear
+                remaining = np.delete(remaining, position)
+                break
+        if chosen is None:
             return None
-        a, b, c = remaining[best - 1], remaining[best], remaining[(best + 1) % count]
-        triangles.append((a, b, c))
-        del remaining[best]
-    a, b, c = remaining
-    if triangle_areas(points, np.array([[a, b, c]]))[0] <= floor:
+        triangles.append(chosen)
+    last = tuple(int(i) for i in remaining)
+    if triangle_areas(points, np.array([last]))[0] <= floor:
         return None
-    triangles.append((a, b, c))
+    triangles.append(last)
     return triangles
 
 
