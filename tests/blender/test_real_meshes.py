@@ -145,6 +145,20 @@ def test_loose_vertices_are_left_out_and_get_no_label(addon, scene):
     assert world_surface_distance(job.mesh, sphere.matrix_world, curve_world_points(addon, sphere)).max() < 1e-5
 
 
+def test_core_errors_name_blender_vertices_when_loose_ones_are_left_out(addon, scene):
+    source = sphere_object("Source", subdivisions=2)
+    co = [tuple(v.co) for v in source.data.vertices]
+    faces = [tuple(i + 1 for i in polygon.vertices) for polygon in source.data.polygons]
+    mesh = bpy.data.meshes.new("Shifted")
+    mesh.from_pydata([(3.0, 3.0, 3.0)] + co, [], faces)  # vertex 0 is loose: the core numbers the others one less
+    obj = link(bpy.data.objects.new("Shifted", mesh))
+    set_face_int_attribute(obj, "parts", wavy_split(obj))
+    mesh.vertices[10].co = (float("nan"), 0.0, 0.0)
+    use_attribute(scene)
+    with pytest.raises(RuntimeError, match=r"vertex 10 has a non-finite coordinate"):
+        bpy.ops.segrefine.refine(objects="Shifted")
+
+
 def dissolved_sphere():
     """A UV sphere whose polar caps and a band of quads were dissolved into n-gons."""
     bpy.ops.mesh.primitive_uv_sphere_add(segments=24, ring_count=12)
