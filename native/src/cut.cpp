@@ -193,7 +193,7 @@ CutResult cut_mesh(const Vertices& V, const Faces& F, const std::vector<Curve>& 
   std::sort(order.begin(), order.end(), [&](int x, int y) {
     return std::make_pair(places[x].index, places[x].t) < std::make_pair(places[y].index, places[y].t);
   });
-  // Closes the cluster members[begin, end) as one node at their mean (t or barycentric coordinates).
+  // Makes the members of a cluster one node at their mean (t or barycentric coordinates).
   auto close_cluster = [&](const std::vector<int>& members, VertexOrigin kind) {
     Node node;
     node.kind = kind;

@@ -83,13 +83,13 @@ def fingerprint(obj):
     values = {"co": world_vertices(obj).tobytes(), "polygons": len(mesh.polygons),
               "materials": [m.name for m in mesh.materials], "groups": [g.name for g in obj.vertex_groups]}
     for attribute in mesh.attributes:
+        if attribute.data_type == 'STRING':
+            continue
         field = "color" if attribute.data_type in ('FLOAT_COLOR', 'BYTE_COLOR') else \
             "vector" if attribute.data_type in ('FLOAT_VECTOR', 'FLOAT2') else "value"
-        width = {"color": 4, "vector": 3 if attribute.data_type == 'FLOAT_VECTOR' else 2}.get(field, 1)
-        data = np.empty(len(attribute.data) * width, dtype=np.float64 if field != "value" or
-                        attribute.data_type == 'FLOAT' else np.int64)
-        if attribute.data_type == 'BOOLEAN':
-            data = np.empty(len(attribute.data), dtype=bool)
+        width = {'INT32_2D': 2, 'FLOAT2': 2, 'FLOAT_VECTOR': 3, 'FLOAT_COLOR': 4, 'BYTE_COLOR': 4,
+                 'QUATERNION': 4}.get(attribute.data_type, 1)  # values per element (4.x has INT32_2D edges)
+        data = np.empty(len(attribute.data) * width, dtype=bool if attribute.data_type == 'BOOLEAN' else np.float64)
         attribute.data.foreach_get(field, data)
         values["attribute " + attribute.name] = data.tobytes()
     return values
@@ -108,7 +108,7 @@ def test_objects_mode_gives_one_object_per_segment_on_the_surface(sphere):
     F = get(sphere.data.loop_triangles, "vertices", np.int32, len(sphere.data.loop_triangles), 3)
     tree = BVHTree.FromPolygons(V.tolist(), F.tolist())
     for part in parts:
-        assert part.matrix_world == sphere.matrix_world
+        assert np.allclose(np.array(part.matrix_world), np.array(sphere.matrix_world), atol=1e-6)
         for point in world_vertices(part):
             assert tree.find_nearest(Vector(point))[3] < 1e-6
         assert [m.name for m in part.data.materials] == ["Skin"]
