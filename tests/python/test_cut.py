@@ -127,15 +127,28 @@ def test_a_linear_field_and_split_corner_uvs_interpolate_exactly(sphere_thirds):
     assert np.abs(np.einsum("fkj,fjd->fkd", cut["corner_barycentric"], parents) - corners).max() < 1e-14
 
 
-def test_a_mesh_with_boundary_and_no_curves():
-    V, F = meshes.grid(6)
+def test_a_curve_ending_on_the_mesh_boundary_gives_two_discs():
+    V, F = meshes.grid(12)
     labels = (V[F].mean(axis=1)[:, 0] > 0.43).astype(np.int32)
-    refined = _segrefine.refine(V, F, labels, max_steps=0)
+    refined = _segrefine.refine(V, F, labels, max_steps=0, search_width=0, fidelity=0)  # the initial boundary
+    (curve,) = refined["curves"]
+    assert not curve["closed"] and np.allclose(curve["points"][[0, -1], 1], [0, 1])  # from y = 0 to y = 1
     cut = _segrefine.cut(V, F, refined["curves"], refined["vertex_labels"])
     assert abs(face_areas(cut["V"], cut["F"]).sum() - 1) < 1e-12
+    assert len(cut["curve_edges"]) == len(curve["points"]) - 1
     for label in (0, 1):
-        Vp, Fp, _ = part(cut, label)
+        Vp, Fp, used = part(cut, label)
+        validate(Vp, Fp)
         assert euler_characteristic(Vp, Fp) == 1
+        # Its boundary edges are curve edges or edges on the square's boundary, and it holds the whole curve.
+        edges, counts = edges_with_counts(Fp)
+        ends = Vp[edges[counts == 1]][:, :, :2]  # (k, 2 ends, xy)
+        on_square = ((ends == 0) | (ends == 1)).all(axis=1) & (ends[:, 0] == ends[:, 1])
+        curve_edges = {tuple(e) for e in cut["curve_edges"]}
+        along_curve = np.array([tuple(sorted(used[e])) in curve_edges for e in edges[counts == 1]])
+        assert np.all(along_curve | on_square.any(axis=1))
+        assert along_curve.sum() == len(curve_edges)
+    # With no curves the cut is the input itself.
     same = _segrefine.cut(V, F, [], np.zeros(len(V), np.int32))
     assert np.array_equal(same["F"], F) and np.all(same["face_labels"] == 0)
 
