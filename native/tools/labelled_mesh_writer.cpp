@@ -4,7 +4,9 @@
 #include <cctype>
 #include <cstdio>
 #include <fstream>
+#include <numeric>
 #include <stdexcept>
+#include <vector>
 
 namespace segrefine::cli {
 namespace {
@@ -47,8 +49,14 @@ void write_labelled_mesh(const std::string& path, const Vertices& V, const Faces
       out << "3 " << F(f, 0) << " " << F(f, 1) << " " << F(f, 2) << " " << face_labels[f] << "\n";
   } else if (ext == ".obj") {
     for (Eigen::Index v = 0; v < V.rows(); ++v) out << "v " << position(v) << "\n";
-    for (Eigen::Index f = 0; f < F.rows(); ++f) {
-      if (f == 0 || face_labels[f] != face_labels[f - 1]) out << "g segment_" << segment_name(face_labels[f]) << "\n";
+    std::vector<Eigen::Index> order(F.rows());
+    std::iota(order.begin(), order.end(), Eigen::Index(0));
+    std::stable_sort(order.begin(), order.end(),
+                     [&](Eigen::Index a, Eigen::Index b) { return face_labels[a] < face_labels[b]; });
+    for (size_t k = 0; k < order.size(); ++k) {
+      const Eigen::Index f = order[k];
+      if (k == 0 || face_labels[f] != face_labels[order[k - 1]])
+        out << "g segment_" << segment_name(face_labels[f]) << "\n";
       out << "f " << F(f, 0) + 1 << " " << F(f, 1) + 1 << " " << F(f, 2) + 1 << "\n";
     }
   } else {

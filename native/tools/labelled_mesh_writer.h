@@ -9,8 +9,8 @@ namespace segrefine::cli {
 
 // The format comes from the extension (.ply, .obj, .off, any case).
 //   .ply  ASCII PLY: vertex x, y, z (double, 17 significant digits), face vertex_indices and `int label`
-//   .obj  `v` lines, then the faces in order, with a `g segment_<label>` line (segment_unlabelled for -1) wherever
-//         the label changes
+//   .obj  `v` lines, then the faces grouped by label (in label order, each group in face order) under a
+//         `g segment_<label>` line (segment_unlabelled for -1)
 //   .off  positions and faces only
 // Throws std::invalid_argument("<path>: ...") for another extension or a file that cannot be written.
 void write_labelled_mesh(const std::string& path, const Vertices& V, const Faces& F, const IntVector& face_labels);

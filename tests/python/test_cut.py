@@ -208,11 +208,11 @@ def test_the_command_writes_a_labelled_mesh_and_parts(tmp_path):
         assert np.isclose(face_areas(Vp, Fp).sum(), face_areas(Vc, Fc)[face_labels == label].sum(), rtol=1e-12)
         part_area += face_areas(Vp, Fp).sum()
     assert abs(part_area - total) <= 1e-12 * total
-    # OBJ: a group per run of one label.
+    # OBJ: one group per segment.
     assert run("cut", mesh, "--labels", tmp_path / "in.seg", "--out-mesh", tmp_path / "cut.obj",
                "--max-steps", "0").returncode == 0
-    groups = {line.split()[1] for line in (tmp_path / "cut.obj").read_text().splitlines() if line.startswith("g ")}
-    assert groups == {"segment_0", "segment_1"}
+    groups = [line.split()[1] for line in (tmp_path / "cut.obj").read_text().splitlines() if line.startswith("g ")]
+    assert groups == ["segment_0", "segment_1"]
 
 
 @pytest.mark.parametrize("args, fragment", [
