@@ -112,6 +112,7 @@ def test_objects_mode_gives_one_object_per_segment_on_the_surface(sphere):
         for point in world_vertices(part):
             assert tree.find_nearest(Vector(point))[3] < 1e-6
         assert [m.name for m in part.data.materials] == ["Skin"]
+        assert any(len(polygon.vertices) == 4 for polygon in part.data.polygons), "quads away from the cut stay"
         assert "UVMap" in part.data.uv_layers and {"tint", "paint"} <= set(part.data.color_attributes.keys())
         values = set(get(part.data.attributes["segrefine_segment"].data, "value", np.int32, len(part.data.polygons)))
         assert values == {int(part.name.split("_")[1])}
