@@ -12,7 +12,9 @@
 5. renders a before/after picture (Workbench): left the SDF segmentation with its boundaries (along mesh edges) in
    red, right the refined segmentation with the refined curves in blue. OUT/demo_before_after.png, or
    docs/img/demo_before_after.png with --update-docs;
-6. prints the report.
+6. cuts the figure along the refined curves (`bpy.ops.segrefine.cut`, one object per segment, kept hidden in the
+   .blend) and renders the parts pulled apart: OUT/demo_parts.png (docs/img/ with --update-docs);
+7. prints the report.
 
 The rendering helpers here are reused by scripts/render_criteria.py.
 """
@@ -272,6 +274,19 @@ def side_by_side(paths, out_path, gap=8):
     return out_path
 
 
+def explode(parts, centre_object, factor):
+    """Move each part away from centre_object's centroid by factor times its own centroid's offset."""
+    def centroid(obj):
+        points = np.empty(3 * len(obj.data.vertices))
+        obj.data.vertices.foreach_get("co", points)
+        local = points.reshape(-1, 3).mean(axis=0)
+        return np.array(obj.matrix_world @ Vector(local))
+    centre = centroid(centre_object)
+    for obj in parts:
+        obj.location = Vector(np.array(obj.location) + factor * (centroid(obj) - centre))
+    bpy.context.view_layer.update()
+
+
 def set_visible(objects, visible):
     for obj in objects:
         obj.hide_render = not visible
@@ -389,6 +404,22 @@ def main(argv):
     set_visible([refined_curves, caption_after], True)
     render_to(after_path)
     picture = side_by_side([before_path, after_path], os.path.join(picture_dir, "demo_before_after.png"))
+    # The parts: the figure cut along its refined curves (segrefine.cut: one object per segment), pulled apart.
+    existing = set(bpy.data.objects)
+    if bpy.ops.segrefine.cut(mode='OBJECTS') != {'FINISHED'}:
+        raise SystemExit("demo: cut failed")
+    parts = [obj for obj in bpy.data.objects if obj not in existing and obj.type == 'MESH']
+    explode(parts, figure, factor=0.3)
+    camera = aim_camera((0, 0, -0.15), (0.55, -1.0, 0.28), 8.4)
+    caption_parts = caption("cut along the curves: %d parts" % len(parts), (0.0, 0.05, 0.5), camera, offset=(0.0, -0.95))
+    set_visible([figure, refined_curves, caption_after], False)
+    exploded = os.path.join(picture_dir, "demo_parts.png")
+    render_to(exploded)
+    set_visible([figure, refined_curves], True)
+    for obj in parts:  # kept in the .blend, hidden: the exploded parts sit around the figure
+        obj.hide_set(True)
+    bpy.data.objects.remove(caption_parts)
+    report["parts"] = len(parts)
     # The .blend: the refined segments as materials, both curve sets shown (initial red, refined blue).
     for obj in (caption_before, caption_after):
         bpy.data.objects.remove(obj)
@@ -401,6 +432,7 @@ def main(argv):
         json.dump(report, stream, indent=2, default=str)
     print("demo: saved %s" % blend_path)
     print("demo: picture %s (left: initial SDF boundaries in red; right: refined curves in blue)" % picture)
+    print("demo: parts %s (the figure cut along the refined curves)" % exploded)
     print("demo: report")
     for key, value in report.items():
         if isinstance(value, dict):
