@@ -158,12 +158,31 @@ SearchResult search_boundaries(const Vertices& V, const Faces& F, const MeshTopo
   result.tubes = static_cast<int>(tubes.size());
 
   // Swap moves (each tube's two labels exchange faces by a minimum cut) until no face changes: every move lowers J.
+  // A tube's cut depends only on the labels in and next to its tube, so a later sweep solves it again only if
+  // another tube changed a face there since (its own changes leave its problem as it was).
   IntVector& labels = result.face_labels;
-  std::vector<int> node(t.num_faces, -1);
+  std::vector<int> node(t.num_faces, -1), changed_by(t.num_faces, -1);
+  std::vector<long> changed_at(t.num_faces, -1), solved_at(tubes.size(), -1);
+  long clock = 0;
+  auto touched_by_others = [&](size_t k) {
+    for (int f : tubes[k].faces) {
+      if (changed_at[f] > solved_at[k] && changed_by[f] != static_cast<int>(k)) return true;
+      for (int c = 0; c < 3; ++c) {
+        const int e = t.face_edges(f, c);
+        for (int s = 0; s < 2; ++s) {
+          const int g = t.edge_faces(e, s);
+          if (g >= 0 && changed_at[g] > solved_at[k] && changed_by[g] != static_cast<int>(k)) return true;
+        }
+      }
+    }
+    return false;
+  };
   for (int sweep = 0; sweep < kMaxSearchSweeps; ++sweep) {
     ++result.sweeps;
     int changed = 0;
-    for (const Tube& tube : tubes) {
+    for (size_t k = 0; k < tubes.size(); ++k) {
+      const Tube& tube = tubes[k];
+      if (sweep > 0 && !touched_by_others(k)) continue;
       std::vector<int> faces;
       for (int f : tube.faces)
         if (labels(f) == tube.a || labels(f) == tube.b) {
@@ -189,10 +208,15 @@ SearchResult search_boundaries(const Vertices& V, const Faces& F, const MeshTopo
         if (face_labels(f) == tube.b) cut.add_sink(static_cast<int>(i), tube.lambda * face_area(f));
       }
       cut.solve();
+      solved_at[k] = ++clock;
       for (size_t i = 0; i < faces.size(); ++i) {
         const int f = faces[i];
         const int label = cut.on_source_side(static_cast<int>(i)) ? tube.a : tube.b;
-        changed += label != labels(f);
+        if (label != labels(f)) {
+          ++changed;
+          changed_by[f] = static_cast<int>(k);
+          changed_at[f] = clock;
+        }
         labels(f) = label;
         node[f] = -1;
       }
