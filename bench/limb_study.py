@@ -1,9 +1,11 @@
 """The generated limb of tests/python/test_refinement_energy.py: a ring boundary 2, 4 or 6 profile edges from the
 crease, on the body side (-) or the limb side (+), refined with the default energy and with the paper's pure flow.
-Prints steps, how the run ended and the mean distance of the curve to the crease in edges.
+Prints steps, how the run ended and the mean distance of the curve to the crease in edges, and draws the limb's
+profile near the crease with every start and end ring (docs/img/limb_study.png, or --plot PATH).
 
-    PYTHONPATH=build /usr/bin/python3 bench/limb_study.py
+    PYTHONPATH=build /usr/bin/python3 bench/limb_study.py [--plot docs/img/limb_study.png]
 """
+import argparse
 import pathlib
 import sys
 
@@ -14,15 +16,61 @@ sys.path.insert(0, str(ROOT / "tests" / "python"))
 import _segrefine  # noqa: E402
 from meshes import limb  # noqa: E402
 
-V, F, crease, h = limb()
-z = V[F].mean(axis=1)[:, 2]
-print("side  rings  energy        steps  end         distance (edges)")
-for side in (-1, 1):
-    for rings in (2, 4, 6):
-        labels = (z > crease + side * rings * h).astype(np.int32)
-        for name, options in (("default", {}), ("pure flow", {"search_width": 0, "fidelity": 0})):
-            out = _segrefine.refine(V, F, labels, **options)
-            points = np.vstack([c["points"] for c in out["curves"]])
-            report = out["report"]
-            print(f"{'+' if side > 0 else '-':>4}  {rings:5d}  {name:12s}  {report['steps']:5d}  {report['reason']:10s}  "
-                  f"{np.abs(points[:, 2] - crease).mean() / h:.2f}")
+ENGINES = (("default", {}), ("pure flow", {"search_width": 0, "fidelity": 0}))
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--plot", default=str(ROOT / "docs" / "img" / "limb_study.png"))
+    args = parser.parse_args()
+    V, F, crease, h = limb()
+    z = V[F].mean(axis=1)[:, 2]
+    runs = []
+    print("side  rings  energy        steps  end         distance (edges)")
+    for side in (-1, 1):
+        for rings in (2, 4, 6):
+            labels = (z > crease + side * rings * h).astype(np.int32)
+            for name, options in ENGINES:
+                out = _segrefine.refine(V, F, labels, **options)
+                points = np.vstack([c["points"] for c in out["curves"]])
+                report = out["report"]
+                runs.append((side, rings, name, points, report))
+                print(f"{'+' if side > 0 else '-':>4}  {rings:5d}  {name:12s}  {report['steps']:5d}  "
+                      f"{report['reason']:10s}  {np.abs(points[:, 2] - crease).mean() / h:.2f}")
+    plot(V, crease, h, runs, args.plot)
+
+
+def plot(V, crease, h, runs, path):
+    """The profile (r against z) near the crease; per run its start ring (open circle) and end ring (filled)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    r = np.linalg.norm(V[:, :2], axis=1)
+    near = np.abs(V[:, 2] - crease) < 9 * h
+    order = np.argsort(V[near, 2])
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
+    for ax, (name, _) in zip(axes, ENGINES):
+        ax.plot(V[near, 2][order], r[near][order], "-", color="0.6", lw=1)
+        ax.axvline(crease, color="k", lw=0.8)
+        for side, rings, engine, points, report in runs:
+            if engine != name:
+                continue
+            y = 0.33 + 0.1 * rings / 6 * side
+            start = crease + side * rings * h
+            end = points[:, 2].mean()
+            colour = "tab:blue" if side < 0 else "tab:orange"
+            ax.annotate("", xy=(end, y), xytext=(start, y),
+                        arrowprops=dict(arrowstyle="->", color=colour, lw=1.2))
+            ax.plot([start], [y], "o", mfc="none", color=colour)
+            ax.plot([end], [y], "o", color=colour, ms=4)
+            ax.text(start, y + 0.006, f"{rings}", fontsize=7, ha="center", color=colour)
+        ax.set_title(f"{name}: start ring (open) -> end (filled)", fontsize=9)
+        ax.set_xlabel(f"z (crease at {crease:.3f}; body side left, limb side right; edge {h:.4f})", fontsize=8)
+    axes[0].set_ylabel("radius of the profile / arrow rows")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    print("wrote", path)
+
+
+if __name__ == "__main__":
+    main()
