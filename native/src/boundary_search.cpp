@@ -108,12 +108,15 @@ SearchResult search_boundaries(const Vertices& V, const Faces& F, const MeshTopo
     s.push_back(t.edges(e, 1));
   }
 
-  // A tube stops kCoreRings short of a segment's depth, so every segment deeper than kVanishingDepthRings keeps a
-  // core the search and the flow cannot take: only slivers may vanish.
+  // A tube stops kCoreRings short of a segment's depth, so every segment deeper than the vanishing depth keeps a
+  // core the search and the flow cannot take: only small segments may vanish.
   std::map<int, double> depth = segment_depths(V, F, t, face_labels);
+  double mesh_area = 0;
+  for (const auto& [label, area] : label_area) mesh_area += area;
+  const double vanishing = std::max(kVanishingDepth * std::sqrt(mesh_area), kVanishingDepthRings * h);
   auto reach_into = [&](int label, double width) {
     const double d = depth.count(label) ? depth[label] : 0.0;
-    return d > kVanishingDepthRings * h ? std::min(width, d - kCoreRings * h) : width;
+    return d > vanishing ? std::min(width, d - kCoreRings * h) : width;
   };
 
   result.free_vertices.assign(t.num_vertices, 0);
