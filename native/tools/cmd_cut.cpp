@@ -43,7 +43,6 @@ int run_cut(int argc, char** argv) {
   check_labelled_mesh_path(out_mesh);
   const std::filesystem::path extension = std::filesystem::path(out_mesh).extension();
   const std::filesystem::path parts_dir = args.value("--out-parts");
-  const RefineOptions options = parse_refine_options(args);
   CutOptions cut_options;
   if (args.has("--snap-tolerance"))
     cut_options.snap_tolerance = parse_double("--snap-tolerance", args.value("--snap-tolerance"));
@@ -51,6 +50,7 @@ int run_cut(int argc, char** argv) {
   Faces F;
   read_mesh(mesh_path, V, F);
   const IntVector labels = read_labels(args.value("--labels"), F.rows());
+  const RefineOptions options = parse_refine_options(args, V, F);
   if (args.has("--out-parts")) {
     std::error_code error;
     std::filesystem::create_directories(parts_dir, error);

@@ -1,50 +1,16 @@
 // segrefine refine MESH --labels IN.seg --out-labels OUT.seg --out-curves OUT.obj --report OUT.json [options]
-#include <cstdlib>
 #include <fstream>
-#include <iterator>
 #include <iostream>
 #include <sstream>
 
 #include "cli_common.h"
 #include "commands.h"
+#include "refine_options.h"
 #include "segrefine/mesh_io.h"
 #include "segrefine/refine.h"
 
 namespace segrefine::cli {
 namespace {
-
-// One "r g b" line per vertex (or per face corner), sRGB in [0, 1].
-Colours read_colours(const std::string& path, Eigen::Index expected, const char* per) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(path + ": cannot open the colour file");
-  std::vector<Vec3> rows;
-  std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    // strtod, not operator>>, so that "nan" and "inf" are read and then rejected as out of range.
-    std::istringstream fields(line);
-    std::vector<std::string> tokens{std::istream_iterator<std::string>(fields), std::istream_iterator<std::string>()};
-    Vec3 c;
-    bool numbers = tokens.size() == 3;
-    for (size_t k = 0; numbers && k < 3; ++k) {
-      char* end = nullptr;
-      c(k) = std::strtod(tokens[k].c_str(), &end);
-      numbers = end && *end == '\0';
-    }
-    if (!numbers)
-      throw std::invalid_argument(path + ":" + std::to_string(number) + ": expected three numbers 'r g b'");
-    for (int k = 0; k < 3; ++k)
-      if (!(c(k) >= 0 && c(k) <= 1))
-        throw std::invalid_argument(path + ":" + std::to_string(number) + ": colour values must lie in [0, 1]");
-    rows.push_back(c);
-  }
-  if (static_cast<Eigen::Index>(rows.size()) != expected)
-    throw std::invalid_argument(path + ": " + std::to_string(rows.size()) + " colours for " +
-                                std::to_string(expected) + " " + per);
-  Colours colours(expected, 3);
-  for (size_t i = 0; i < rows.size(); ++i) colours.row(i) = rows[i];
-  return colours;
-}
 
 // Face ids (whitespace separated) of the initial region: the region is segment 0, the rest unlabelled.
 IntVector read_region(const std::string& path, Eigen::Index faces) {
@@ -111,36 +77,19 @@ void write_report(const std::string& path, const RefineResult& result) {
 }  // namespace
 
 int run_refine(int argc, char** argv) {
-  const CommandSpec command = {
+  CommandSpec command = {
       "refine",
       "Moves segment boundaries with the geodesic active contour flow (Kaplansky & Tal 2009) and writes the refined "
       "labels, curves and a JSON report.",
       {"MESH"},
       {
-      {"--labels", "IN.seg", 1, false, "initial face labels (Princeton .seg; -1 = unlabelled)"},
-      {"--region", "FILE", 1, false, "instead of --labels: face ids of an initial region (inside = segment 0)"},
-      {"--out-labels", "OUT.seg", 1, false, "refined face labels"},
-      {"--out-curves", "OUT.obj", 1, false, "refined boundaries as OBJ polylines"},
-      {"--report", "OUT.json", 1, false, "statistics (steps, convergence, timings, energy, topology events)"},
-      {"--criterion", "C", 1, false, "concavity (default) | colour | constriction"},
-      {"--colours", "FILE", 1, false, "for --criterion colour: one 'r g b' line (sRGB 0-1) per vertex"},
-      {"--corner-colours", "", 0, false, "the --colours file has one line per face corner (3 per face)"},
-      {"--colour-measure", "M", 1, false, "hue (default, the paper's) | lab"},
-      {"--gamma", "G", 1, false, "scale of Eq. 5, default automatic"},
-      {"--balloon", "NU", 1, false, "balloon force nu (Section 7.1), > 0 grows segments, default 0"},
-      {"--band", "K", 1, false, "narrow band in rings, default 5"},
-      {"--reinit", "K", 1, false, "reinitialise every K steps, default 40"},
-      {"--max-steps", "N", 1, false,
-       "step cap (a safety net), default automatic (" + std::to_string(kAutomaticExplicitSteps) + " explicit, " +
-           std::to_string(kAutomaticSemiImplicitSteps) + " semi-implicit)"},
-      {"--scheme", "S", 1, false, "explicit (default) | semi-implicit"},
-      {"--time-step", "DT", 1, false, "time step, default automatic"},
-      {"--single-level-set", "", 0, false, "the paper's single U (two-colourable segmentations only)"},
-      {"--keep-segments", "", 0, false, "no segment vanishes (each keeps at least one vertex)"},
-      {"--search-width", "W", 1, false,
-       "tube half-width around each boundary, fraction of sqrt(smaller segment's area), default 0.3 (0 = none)"},
-      {"--fidelity", "L", 1, false, "weight of the area moved, fraction of 1 / tube half-width, default automatic (weaker for constriction)"},
-  }};
+          {"--labels", "IN.seg", 1, false, "initial face labels (Princeton .seg; -1 = unlabelled)"},
+          {"--region", "FILE", 1, false, "instead of --labels: face ids of an initial region (inside = segment 0)"},
+          {"--out-labels", "OUT.seg", 1, false, "refined face labels"},
+          {"--out-curves", "OUT.obj", 1, false, "refined boundaries as OBJ polylines"},
+          {"--report", "OUT.json", 1, false, "statistics (steps, convergence, timings, energy, topology events)"},
+      }};
+  for (auto& spec : refine_option_specs()) command.options.push_back(spec);
   const ParsedArgs args = parse_args(argc, argv, command);
   if (args.help) return print_help(command);
   if (args.has("--labels") == args.has("--region"))
@@ -151,43 +100,7 @@ int run_refine(int argc, char** argv) {
   read_mesh(mesh_path, V, F);
   const IntVector labels = args.has("--labels") ? read_labels(args.value("--labels"), F.rows())
                                                 : read_region(args.value("--region"), F.rows());
-  RefineOptions options;
-  const std::string criterion = args.value("--criterion", "concavity");
-  if (criterion == "concavity") {
-    options.criterion = Criterion::Concavity;
-  } else if (criterion == "constriction") {
-    options.criterion = Criterion::Constriction;
-  } else if (criterion == "colour" || criterion == "color") {
-    options.criterion = Criterion::Colour;
-    if (!args.has("--colours")) throw std::invalid_argument("--criterion colour needs --colours FILE");
-    const std::string measure = args.value("--colour-measure", "hue");
-    if (measure != "hue" && measure != "lab") throw std::invalid_argument("--colour-measure: hue or lab");
-    options.colour.measure = measure == "hue" ? ColourMeasure::Hue : ColourMeasure::Lab;
-  } else {
-    throw std::invalid_argument("--criterion: concavity, colour or constriction, got '" + criterion + "'");
-  }
-  if (args.has("--colours")) {
-    if (options.criterion != Criterion::Colour) throw std::invalid_argument("--colours needs --criterion colour");
-    const bool corners = args.has("--corner-colours");
-    const Colours colours = read_colours(args.value("--colours"), corners ? 3 * F.rows() : V.rows(),
-                                         corners ? "face corners" : "vertices");
-    options.vertex_colours =
-        corners ? corner_to_vertex_colours(F, V, colours, static_cast<int>(V.rows())) : colours;
-  }
-  options.concavity.gamma = options.colour.gamma = parse_double("--gamma", args.value("--gamma", "0"));
-  options.flow.balloon = parse_double("--balloon", args.value("--balloon", "0"));
-  options.flow.band_rings = parse_int("--band", args.value("--band", "5"));
-  options.flow.reinit_interval = parse_int("--reinit", args.value("--reinit", "40"));
-  options.flow.max_steps = parse_int("--max-steps", args.value("--max-steps", "-1"));
-  options.flow.time_step = parse_double("--time-step", args.value("--time-step", "0"));
-  const std::string scheme = args.value("--scheme", "explicit");
-  if (scheme != "semi-implicit" && scheme != "explicit")
-    throw std::invalid_argument("--scheme: semi-implicit or explicit, got '" + scheme + "'");
-  options.flow.scheme = scheme == "explicit" ? Scheme::Explicit : Scheme::SemiImplicit;
-  options.single_level_set = args.has("--single-level-set");
-  options.flow.keep_segments = args.has("--keep-segments");
-  options.search.width = parse_double("--search-width", args.value("--search-width", "0.3"));
-  if (args.has("--fidelity")) options.search.fidelity = parse_double("--fidelity", args.value("--fidelity"));
+  const RefineOptions options = parse_refine_options(args, V, F);
 
   RefineResult result;
   try {
