@@ -4,7 +4,7 @@
     blender -b scene.blend --python <add-on dir>/cli.py -- --object NAME [--object NAME2] [--collection C]
         [--source FACE_MAPS|ATTRIBUTE|MATERIAL|FACE_SETS|SELECTION|VERTEX_GROUP|COLOUR_REGIONS] [--attribute A]
         [--vertex-group G] [--colour-source NONE|ATTRIBUTE|IMAGE] [--colour-attribute A] [--image NAME]
-        [--criterion concavity|colour|constriction] [--scheme semi_implicit|explicit] [--band-rings N]
+        [--criterion concavity|colour|constriction] [--scheme explicit|semi_implicit] [--band-rings N]
         [--reinit-interval N] [--max-steps N] [--gamma X] [--balloon X] [--keep-segments]
         [--auto-segment K] [--save OUT.blend] [--report OUT.json]
 
@@ -38,14 +38,14 @@ def parse_arguments(argv):
     parser.add_argument("--colour-source", default="NONE", help="NONE, ATTRIBUTE or IMAGE")
     parser.add_argument("--colour-attribute", default="", help="colour attribute name")
     parser.add_argument("--image", default="", help="image datablock name (colour source IMAGE)")
-    parser.add_argument("--criterion", default="concavity")
-    parser.add_argument("--scheme", default="explicit")
+    parser.add_argument("--criterion", help="concavity, colour or constriction (default: the core's)")
+    parser.add_argument("--scheme", help="explicit or semi_implicit (default: the core's)")
     parser.add_argument("--band-rings", type=int)
     parser.add_argument("--reinit-interval", type=int)
     parser.add_argument("--max-steps", type=int)
     parser.add_argument("--gamma", type=float)
     parser.add_argument("--balloon", type=float)
-    parser.add_argument("--keep-segments", action="store_true")
+    parser.add_argument("--keep-segments", action="store_true", default=None)
     parser.add_argument("--thickness", type=float, help="curve bevel as a fraction of the mean edge length")
     parser.add_argument("--auto-segment", type=int, metavar="K",
                         help="segment each object automatically into K parts first (source becomes that attribute)")
@@ -58,9 +58,11 @@ def settings_from(arguments, properties):
     settings = properties.default_settings()
     settings.update(segmentation_source=arguments.source.upper(), attribute_name=arguments.attribute,
                     vertex_group=arguments.vertex_group, colour_source=arguments.colour_source.upper(),
-                    colour_attribute=arguments.colour_attribute, criterion=arguments.criterion.upper(),
-                    scheme=arguments.scheme.upper(), keep_segments=arguments.keep_segments)
-    for name in ("band_rings", "reinit_interval", "max_steps", "gamma", "balloon"):
+                    colour_attribute=arguments.colour_attribute)
+    for name in ("criterion", "scheme"):
+        if getattr(arguments, name) is not None:
+            settings[name] = getattr(arguments, name).upper().replace("-", "_")
+    for name in ("band_rings", "reinit_interval", "max_steps", "gamma", "balloon", "keep_segments"):
         if getattr(arguments, name) is not None:
             settings[name] = getattr(arguments, name)
     if arguments.thickness is not None:

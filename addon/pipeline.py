@@ -16,21 +16,37 @@ from . import native
 CRITERIA = ("concavity", "colour", "constriction")
 SCHEMES = ("semi_implicit", "explicit")
 
-# name: (type, default, minimum, maximum); the same defaults as the core's and the panel's.
+# The options the add-on exposes, name: (type, minimum, maximum). Their defaults are the core's (below).
 OPTION_SPECS = {
-    "criterion": (str, "concavity", None, None),
-    "scheme": (str, "explicit", None, None),
-    "band_rings": (int, 5, 1, 100),
-    "reinit_interval": (int, 40, 1, 10000),
-    "max_steps": (int, 0, 0, 1000000),  # 0 = the core's automatic cap (a safety net)
-    "gamma": (float, 0.0, 0.0, math.inf),
-    "balloon": (float, 0.0, -math.inf, math.inf),
-    "keep_segments": (bool, False, None, None),
+    "criterion": (str, None, None),
+    "scheme": (str, None, None),
+    "band_rings": (int, 1, 100),
+    "reinit_interval": (int, 1, 10000),
+    "max_steps": (int, -1, 1000000),  # -1 = the core's automatic cap (a safety net), 0 = no flow
+    "gamma": (float, 0.0, math.inf),
+    "balloon": (float, -math.inf, math.inf),
+    "keep_segments": (bool, None, None),
 }
+
+# The core's defaults of those options, used only when the compiled module does not load (the panel must still
+# register and say why) or lacks refine_defaults(), as the add-on's test stand-in does. tests/python/test_options.py
+# checks them against the module's refine_defaults(), so they cannot drift.
+DEFAULTS_WITHOUT_CORE = {"criterion": "concavity", "scheme": "explicit", "band_rings": 5, "reinit_interval": 40,
+                         "max_steps": -1, "gamma": 0.0, "balloon": 0.0, "keep_segments": False}
+
+
+def core_defaults():
+    """The compiled module's refine_defaults() (every refine option), or None when the module cannot give them."""
+    try:
+        return dict(native.require("refine_defaults")())
+    except native.NativeModuleError:
+        return None
 
 
 def default_options():
-    return {name: spec[1] for name, spec in OPTION_SPECS.items()}
+    """The default of every option in OPTION_SPECS: the core's."""
+    defaults = core_defaults() or DEFAULTS_WITHOUT_CORE
+    return {name: defaults[name] for name in OPTION_SPECS}
 
 
 def validate_options(options):
@@ -39,7 +55,7 @@ def validate_options(options):
     for name, value in (options or {}).items():
         if name not in OPTION_SPECS:
             raise ValueError("unknown option %r (known: %s)" % (name, ", ".join(OPTION_SPECS)))
-        kind, _, low, high = OPTION_SPECS[name]
+        kind, low, high = OPTION_SPECS[name]
         if kind is bool:
             if not isinstance(value, (bool, np.bool_)):
                 raise ValueError("option %s must be true or false, not %r" % (name, value))
@@ -55,7 +71,7 @@ def validate_options(options):
             if not math.isfinite(value):
                 raise ValueError("option %s must be finite, not %r" % (name, value))
         else:
-            value = str(value).lower()
+            value = str(value).lower().replace("-", "_")  # "semi-implicit" as the command line spells it
         if low is not None and not (low <= value <= high):
             raise ValueError("option %s = %r is outside [%s, %s]" % (name, value, low, high))
         checked[name] = value
@@ -350,8 +366,7 @@ def refine_mesh(mesh, polygon_labels, options=None, vertex_colours=None, corner_
     if options["criterion"] == "colour" and vertex_colours is None and corner_colours is None:
         raise ValueError("the colour criterion needs colours: choose a colour attribute or an image texture")
     refine = native.require("refine")
-    # Options at their defaults are left to the core, which has the same defaults.
-    kwargs = {name: value for name, value in options.items() if value != OPTION_SPECS[name][1]}
+    kwargs = dict(options)
     if options["criterion"] == "colour":
         if vertex_colours is not None:
             kwargs["vertex_colours"] = np.ascontiguousarray(vertex_colours, dtype=np.float64)

@@ -14,7 +14,9 @@ SCHEMES = (
     ("SEMI_IMPLICIT", "Semi-implicit", "A sparse solve per step: large stable steps"),
     ("EXPLICIT", "Explicit", "The paper's explicit steps, clamped by the stability bound"),
 )
+# The core's defaults (pipeline.default_options reads them from the compiled module).
 _defaults = pipeline.default_options()
+_limits = {name: dict(min=spec[1], max=spec[2]) for name, spec in pipeline.OPTION_SPECS.items() if spec[0] is int}
 
 
 class SegrefineSettings(bpy.types.PropertyGroup):
@@ -39,18 +41,19 @@ class SegrefineSettings(bpy.types.PropertyGroup):
         "shows) or the object's base mesh. Either way lengths are measured in world space (the object's scale "
         "applied)", items=blender_io.MESH_SOURCES, default='EVALUATED')
     criterion: EnumProperty(name="Criterion", description="What the boundaries are attracted to",
-                            items=CRITERIA, default='CONCAVITY')
+                            items=CRITERIA, default=_defaults["criterion"].upper())
     scheme: EnumProperty(name="Scheme", description="Time stepping of the flow", items=SCHEMES,
-                         default='EXPLICIT')
+                         default=_defaults["scheme"].upper())
     band_rings: IntProperty(name="Band Rings", description="Width of the narrow band around the curves, in rings",
-                            default=_defaults["band_rings"], min=1, max=100, soft_max=20)
+                            default=_defaults["band_rings"], **_limits["band_rings"], soft_max=20)
     reinit_interval: IntProperty(name="Reinitialise Every",
                                  description="Steps between reinitialisations of the distance functions",
-                                 default=_defaults["reinit_interval"], min=1, max=10000, soft_max=100)
+                                 default=_defaults["reinit_interval"], **_limits["reinit_interval"],
+                                 soft_max=100)
     max_steps: IntProperty(name="Max Steps",
-                           description="Hard cap on the number of flow steps; 0 = automatic, a safety net that runs "
-                                       "end before (they stop when the boundaries settle)",
-                           default=_defaults["max_steps"], min=0, max=1000000, soft_max=10000)
+                           description="Hard cap on the number of flow steps; -1 = automatic, a safety net that runs "
+                                       "end before (they stop when the boundaries settle); 0 = no flow",
+                           default=_defaults["max_steps"], **_limits["max_steps"], soft_max=10000)
     gamma: FloatProperty(name="Gamma", description="Concavity sensitivity (Eq. 5); 0 = automatic, scale-free",
                          default=_defaults["gamma"], min=0.0, soft_max=100.0)
     balloon: FloatProperty(name="Balloon", description="Balloon force nu: positive grows the segments, negative "

@@ -1,7 +1,9 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """A stand-in for _segrefine.refine with the same signature and result layout, for the add-on's own tests: it keeps
 the labels and returns one open 2-point curve along every mesh edge between two labels (points exactly on the
-surface). It tests the add-on's input and output layers independently of the flow."""
+surface). It tests the add-on's input and output layers independently of the flow. It has no refine_defaults(), so
+the add-on falls back to pipeline.DEFAULTS_WITHOUT_CORE, and it records the flow options it is given without giving
+them defaults of its own."""
 import time
 
 import numpy as np
@@ -16,9 +18,8 @@ python_version = "fake"
 calls = []
 
 
-def refine(V, F, face_labels, *, criterion="concavity", vertex_colours=None, corner_colours=None,
-           scheme="semi_implicit", band_rings=7, reinit_interval=20, max_steps=1000, gamma=0.0, balloon=0.0,
-           keep_segments=False, progress=None, delay=0.0):
+def refine(V, F, face_labels, *, criterion="concavity", vertex_colours=None, corner_colours=None, progress=None,
+           delay=0.0, **options):
     V = np.asarray(V)
     F = np.asarray(F)
     face_labels = np.asarray(face_labels)
@@ -33,7 +34,7 @@ def refine(V, F, face_labels, *, criterion="concavity", vertex_colours=None, cor
     if criterion == "colour" and vertex_colours is None and corner_colours is None:
         raise ValueError("colour criterion without colours")
     calls.append(dict(criterion=criterion, vertex_colours=vertex_colours, corner_colours=corner_colours,
-                      face_labels=face_labels.copy(), max_steps=max_steps))
+                      face_labels=face_labels.copy(), **options))
     labels = np.where(face_labels < 0, 0, face_labels).astype(np.int32)
     edges = {}
     for face, tri in enumerate(F):

@@ -138,7 +138,7 @@ def test_result_message_warns_at_the_step_cap_and_names_vanished_segments(addon,
     labels[disc] = 9
     set_face_int_attribute(sphere, "parts_with_disc", labels)
     scene.attribute_name = "parts_with_disc"
-    scene.max_steps = 0  # the automatic cap
+    scene.max_steps = -1  # the automatic cap
     report = run(addon, sphere).result.report
     assert report["converged"]
     vanished = [e["label"] for e in report["events"] if e["kind"] == "vanished"]

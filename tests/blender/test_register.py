@@ -36,3 +36,13 @@ def test_wrong_python_message_names_both_versions(addon, tmp_path):
 def test_operators_in_search_and_poll_messages(scene):
     assert bpy.ops.segrefine.refine.poll() is False  # empty scene: nothing selected
     assert bpy.ops.segrefine.auto_segment.get_rna_type().name == "Auto-segment"
+
+
+def test_panel_defaults_are_the_core_defaults(addon, scene):
+    """The PropertyGroup's defaults come from the compiled module's refine_defaults(), not from the add-on."""
+    core = addon.native.get().refine_defaults()
+    settings = scene.segrefine
+    for name in ("band_rings", "reinit_interval", "max_steps", "gamma", "balloon", "keep_segments"):
+        assert getattr(settings, name) == core[name], name
+    assert settings.criterion.lower() == core["criterion"] and settings.scheme.lower() == core["scheme"]
+

@@ -1,5 +1,7 @@
 """One options contract: refine() takes its defaults from RefineOptions (refine_defaults()) and rejects unknown
-keywords and wrong types with ValueError naming the option."""
+keywords and wrong types with ValueError naming the option; the add-on's option table takes the same defaults."""
+import types
+
 import numpy as np
 import pytest
 
@@ -40,3 +42,29 @@ def test_numbers_convert_as_before():
     out = _segrefine.refine(V, F, labels, band_rings=np.int64(5), gamma=1, balloon=np.float32(0), max_steps=3,
                             keep_segments=np.bool_(True), scheme="semi-implicit", fidelity=None)
     assert out["report"]["max_steps"] == 3
+
+
+@pytest.fixture
+def pipeline():
+    """The staged add-on's pipeline.py (it imports no bpy) on this module: a second copy of the compiled module,
+    the add-on's own, would take over the translation of Cancelled for every copy."""
+    from segrefine import native, pipeline
+    native.set_module(_segrefine)
+    yield pipeline
+    native.set_module(None)
+
+
+def test_addon_options_take_the_module_defaults(pipeline):
+    defaults = _segrefine.refine_defaults()
+    assert pipeline.default_options() == {name: defaults[name] for name in pipeline.OPTION_SPECS}
+    # The fallback for a module that does not load, or lacks refine_defaults() as the add-on's test stand-in does,
+    # must say the same.
+    assert pipeline.DEFAULTS_WITHOUT_CORE == {name: defaults[name] for name in pipeline.OPTION_SPECS}
+    pipeline.native.set_module(types.SimpleNamespace(__version__="stand-in"))
+    assert pipeline.core_defaults() is None
+    assert pipeline.default_options() == {name: defaults[name] for name in pipeline.OPTION_SPECS}
+    for name in pipeline.OPTION_SPECS:
+        kind, low, high = pipeline.OPTION_SPECS[name]
+        assert isinstance(defaults[name], kind)
+        if low is not None:
+            assert low <= defaults[name] <= high, name
