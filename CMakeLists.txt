@@ -18,6 +18,23 @@ option(SEGREFINE_TESTS "Build and register the tests" ON)
 set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python the module is built for (Blender's)")
 set(SEGREFINE_BLENDER blender CACHE STRING "Blender executable for the Blender test tier")
 
+# Sanitizer tier (scripts/test.sh, build-asan): ASan + UBSan on everything built here; undefined behaviour aborts
+# the test instead of printing and going on. Build only segrefine_tests and segrefine with it (the Python module
+# would need libasan preloaded into python).
+option(SEGREFINE_SANITIZE "Build with -fsanitize=address,undefined (the sanitizer test tier)" OFF)
+if(SEGREFINE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+# Fuzz tier (scripts/test.sh, build-fuzz, clang with libFuzzer): the library is instrumented for coverage, ASan and
+# UBSan; tests/fuzz holds the fuzz targets.
+option(SEGREFINE_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
+if(SEGREFINE_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
 find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
@@ -55,6 +72,9 @@ endif()
 if(SEGREFINE_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(SEGREFINE_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Micro-benchmarks (bench/native), built only on request (`ninja segrefine_bench`) and kept out of ctest.

@@ -5,6 +5,7 @@ packages=(
   blender pybind11-dev libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev
   python3-numpy python3-scipy python3-pytest python3-matplotlib
   libgtest-dev libgmock-dev libbenchmark-dev cmake ninja-build g++ xvfb xauth debootstrap libgl1-mesa-dri
+  clang-14 libclang-rt-14-dev libfuzzer-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do

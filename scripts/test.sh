@@ -1,11 +1,23 @@
 #!/usr/bin/env bash
 # Sets everything up and runs all test tiers: GoogleTest, pytest on the module, pytest inside Blender 3.4.1 (and its
-# real UI under Xvfb), then the Blender tier again in Blender 4.3.2 in a Debian trixie chroot (Python 3.13, CGAL 6).
+# real UI under Xvfb), the sanitizer tier (ASan + UBSan) and the fuzz tier (libFuzzer), then the Blender tier again
+# in Blender 4.3.2 in a Debian trixie chroot (Python 3.13, CGAL 6).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 scripts/build.sh
 ctest --test-dir build --output-on-failure -j2
+# Sanitizer tier: the GoogleTest binary and the CLI built with ASan + UBSan in build-asan; the GoogleTest suite, then
+# the bad-input suite with its CLI cases on the sanitized segrefine (its Python cases use build/'s module).
+cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSEGREFINE_SANITIZE=ON \
+  -DPython_EXECUTABLE=/usr/bin/python3 >/dev/null
+ninja -C build-asan -j2 segrefine_tests segrefine
+# -R '\.': GoogleTest's Suite.Test names only (the Python and Blender tiers need build/'s module).
+UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir build-asan --output-on-failure -j2 -R '\.'
+UBSAN_OPTIONS=print_stacktrace=1 SEGREFINE_BUILD=build-asan PYTHONPATH=build:build/addon \
+  /usr/bin/python3 -m pytest -q -p no:cacheprovider tests/python/test_bad_input.py
+# Fuzz tier: the libFuzzer targets (mesh readers, refine on small meshes) built with clang in build-fuzz, 60 s each.
+tests/fuzz/run.sh 60
 scripts/trixie.sh
 # Packages: the 3.4 zip and the 4.3 extension, each installed into its Blender and its operator run once.
 scripts/package.sh

@@ -129,21 +129,66 @@ void require_coordinates(const std::string& path, long line, long long vertex, c
               "vertex " + std::to_string(vertex) + ": coordinate " + quoted(t[c]) + " is not a finite number");
 }
 
+// The colour values t[first, end) of a COFF vertex or face line as CGAL's OFF reader takes them (File_scanner_OFF):
+// none, a colour-map index, or r g b [a]: integers in 0..255, or otherwise numbers in [0, 1]. It indexes its map and
+// converts to unsigned char without checking, and a colour count that changes from line to line makes it read past
+// the line's values: every element of a kind holds the same count. colour_count: the first element's, or -1.
+void require_off_colour(const std::string& path, long line, const std::string& element,
+                        const std::vector<std::string_view>& t, std::size_t first, std::size_t end,
+                        long long& colour_count) {
+  std::vector<double> values;
+  for (std::size_t k = first; k < end; ++k) {
+    double value = 0;
+    if (!parse_finite(t[k], value))
+      fail_at(path, line, element + ": colour value " + quoted(t[k]) + " is not a finite number");
+    values.push_back(value);
+  }
+  const long long count = static_cast<long long>(values.size());
+  if (count != 0 && count != 1 && count != 3 && count != 4)
+    fail_at(path, line, element + " has " + std::to_string(count) + " colour values (COFF takes 0, 1, 3 or 4)");
+  if (colour_count < 0) colour_count = count;
+  if (count != colour_count)
+    fail_at(path, line,
+            element + " has " + std::to_string(count) + " colour values where the first has " +
+                std::to_string(colour_count) + " (CGAL's reader needs the same count on every line)");
+  if (count == 1 &&
+      !(values[0] >= 0 && values[0] <= std::numeric_limits<int>::max() && values[0] == std::floor(values[0])))
+    fail_at(path, line, element + ": colour index " + quoted(t[first]) + " is not a non-negative integer");
+  if (count >= 3) {
+    const bool integers = std::all_of(values.begin(), values.begin() + 3, [](double c) { return c == std::floor(c); });
+    for (int c = 0; c < 3; ++c)
+      if (!(values[c] >= 0 && values[c] <= (integers ? 255 : 1)))
+        fail_at(path, line,
+                element + ": colour value " + quoted(t[first + c]) +
+                    (integers ? " is not in 0..255" : " is not in [0, 1] (colours with a fraction are 0..1)"));
+  }
+}
+
 MeshFileCounts check_off(const std::string& path, std::string_view text) {
   Lines lines(text);
   std::vector<std::string_view> t;
   if (!lines.next(t)) fail(path, "no OFF header");
   // CGAL's keyword: [ST][C][N][4][n]OFF.
   std::string_view keyword = t[0];
-  bool homogeneous = false, dimension_given = false;
+  const std::string header_keyword = quoted(keyword);
+  bool homogeneous = false, dimension_given = false, textures = false, colours = false, normals = false;
   for (std::string_view prefix : {"ST", "C", "N", "4", "n"})
     if (keyword.substr(0, prefix.size()) == prefix && keyword.size() > prefix.size() + 2) {
       homogeneous |= prefix == "4";
       dimension_given |= prefix == "n";
+      textures |= prefix == "ST";
+      colours |= prefix == "C";
+      normals |= prefix == "N";
       keyword.remove_prefix(prefix.size());
     }
   if (keyword != "OFF")
     fail_at(path, lines.number(), "not an OFF file: it starts with " + quoted(t[0]) + ", not the keyword OFF");
+  // CGAL's reader finds texture coordinates after the colours, at an offset it sets only for COFF.
+  if (textures && !colours)
+    fail_at(path, lines.number(),
+            header_keyword +
+                ": texture coordinates without colours (ST without C) are misread by CGAL's OFF reader; "
+                "drop the ST prefix and the texture coordinates, or save the mesh as OBJ or PLY");
   std::vector<std::string_view> rest(t.begin() + 1, t.end());
   if (!rest.empty() && rest[0] == "BINARY")
     fail_at(path, lines.number(), "binary OFF is not supported (save the mesh as ASCII OFF, OBJ or PLY)");
@@ -158,6 +203,11 @@ MeshFileCounts check_off(const std::string& path, std::string_view text) {
   next_values();
   if (rest.size() < 2 || rest.size() > 3)
     fail_at(path, lines.number(), "the OFF counts line must hold 'vertices faces [edges]'");
+  // CGAL's reader always reads an edge count, from the next line when this one has none: it would take vertex 0's
+  // first coordinate for it and read the rest of the file shifted.
+  if (rest.size() == 2)
+    fail_at(path, lines.number(),
+            "the OFF counts line holds 2 values; CGAL's reader needs 'vertices faces edges' (edges may be 0)");
   std::array<long long, 3> counts{0, 0, 0};
   for (std::size_t k = 0; k < rest.size(); ++k)
     if (!parse_integer(rest[k], counts[k]) || counts[k] < 0)
@@ -171,6 +221,9 @@ MeshFileCounts check_off(const std::string& path, std::string_view text) {
                 " faces cannot fit in the " + std::to_string(lines.bytes_left()) + " bytes that follow it");
 
   const std::size_t dimension = homogeneous ? 4 : 3;
+  // COFF: a vertex line is position, normal (N), colour, texture coordinates (ST: 2 + H of them).
+  const std::size_t before_colour = dimension + (normals ? dimension : 0), after_colour = textures ? dimension - 1 : 0;
+  long long vertex_colours = -1, face_colours = -1;
   for (long long v = 0; v < vertices; ++v) {
     if (!lines.next(t))
       fail_at(path, lines.number(),
@@ -178,6 +231,18 @@ MeshFileCounts check_off(const std::string& path, std::string_view text) {
     require_coordinates(path, lines.number(), v, t, 0, dimension);
     if (homogeneous && std::strtod(std::string(t[3]).c_str(), nullptr) == 0)
       fail_at(path, lines.number(), "vertex " + std::to_string(v) + " has the homogeneous coordinate 0");
+    if (!colours) continue;
+    if (t.size() < before_colour + after_colour)
+      fail_at(path, lines.number(),
+              "vertex " + std::to_string(v) + " has " + std::to_string(t.size()) + " values where " + header_keyword +
+                  " needs at least " + std::to_string(before_colour + after_colour));
+    double value = 0;
+    for (std::size_t k = dimension; k < t.size(); ++k)
+      if ((k < before_colour || k >= t.size() - after_colour) && !parse_finite(t[k], value))
+        fail_at(path, lines.number(),
+                "vertex " + std::to_string(v) + ": value " + quoted(t[k]) + " is not a finite number");
+    require_off_colour(path, lines.number(), "vertex " + std::to_string(v), t, before_colour, t.size() - after_colour,
+                       vertex_colours);
   }
   MeshFileCounts counted{vertices, faces, 0};
   for (long long f = 0; f < faces; ++f) {
@@ -196,6 +261,9 @@ MeshFileCounts check_off(const std::string& path, std::string_view text) {
               "face " + std::to_string(f) + " claims " + std::to_string(corners) + " corners but its line lists " +
                   std::to_string(t.size() - 1));
     for (long long k = 1; k <= corners; ++k) require_vertex_id(path, lines.number(), f, t[k], vertices);
+    if (colours)
+      require_off_colour(path, lines.number(), "face " + std::to_string(f), t, static_cast<std::size_t>(corners) + 1,
+                         t.size(), face_colours);
     counted.corners += corners;
   }
   if (lines.next(t))
@@ -297,6 +365,17 @@ struct PlyElement {
 };
 
 enum class PlyFormat { Ascii, LittleEndian, BigEndian };
+
+// The first property of an element with that name (the one CGAL's reader looks up), or null.
+const PlyProperty* first_ply_property(const PlyElement& element, std::string_view name) {
+  for (const PlyProperty& property : element.properties)
+    if (property.name == name) return &property;
+  return nullptr;
+}
+
+std::string describe(const PlyProperty& property) {
+  return property.count_type ? "a list of " + std::string(property.type->name) : std::string(property.type->name);
+}
 
 // Where a PLY value sits, described only when it is refused.
 struct PlyPlace {
@@ -461,30 +540,48 @@ MeshFileCounts check_ply(const std::string& path, std::string_view text) {
     }
   }
 
-  // What CGAL's polygon soup reader needs: x, y, z on the vertices, an int or uint index list on the faces.
+  // What CGAL's polygon soup reader needs: x, y, z on the vertices, an int or uint index list on the faces. CGAL
+  // reads every vertex element (and every face and halfedge element), a property by the first one of its name, as
+  // the type it expects without checking: an integer x, a list x or a float halfedge source is a null dereference.
   const PlyElement* vertex_element = nullptr;
   const PlyElement* face_element = nullptr;
-  const PlyProperty* index_list = nullptr;
   for (const PlyElement& element : elements) {
-    if (element.is_vertex()) vertex_element = &element;
-    if (!element.is_face()) continue;
-    face_element = &element;
-    for (const PlyProperty& property : element.properties)
-      if (property.count_type && (property.name == "vertex_indices" || property.name == "vertex_index"))
-        index_list = &property;
+    if (element.is_face()) face_element = &element;
+    if (element.is_vertex()) {
+      vertex_element = &element;
+      for (const char* axis : {"x", "y", "z"}) {
+        const PlyProperty* property = first_ply_property(element, axis);
+        if (!property) fail(path, "the PLY " + element.name + " element has no property " + axis);
+        if (property->count_type || property->type->integer)
+          fail(path, "the PLY " + element.name + " property " + axis + " is " + describe(*property) +
+                         " (CGAL's reader takes float or double)");
+      }
+    }
+    if (element.name != "halfedge") continue;
+    for (const char* end : {"source", "target"}) {
+      const PlyProperty* property = first_ply_property(element, end);
+      if (property && (property->count_type || std::string_view(property->type->name) != "uint"))
+        fail(path, std::string("the PLY halfedge property ") + end + " is " + describe(*property) +
+                       " (CGAL's reader takes uint)");
+    }
   }
   if (!vertex_element) fail(path, "the PLY header has no vertex element");
-  for (const char* axis : {"x", "y", "z"}) {
-    bool found = false;
-    for (const PlyProperty& property : vertex_element->properties)
-      found |= !property.count_type && property.name == axis;
-    if (!found) fail(path, std::string("the PLY vertex element has no property ") + axis);
-  }
   if (!face_element) fail(path, "mesh has no faces (the PLY header has no face element)");
-  if (!index_list) fail(path, "the PLY face element has no list property vertex_indices");
-  if (index_list->type->bytes != 4 || !index_list->type->integer)
-    fail(path, "the PLY face list vertex_indices holds " + std::string(index_list->type->name) +
+  // CGAL takes the first vertex_indices if it is an int or uint list, else the first vertex_index if it is one.
+  auto readable = [](const PlyProperty* p) { return p && p->count_type && p->type->integer && p->type->bytes == 4; };
+  const PlyProperty* named_indices = first_ply_property(*face_element, "vertex_indices");
+  const PlyProperty* named_index = first_ply_property(*face_element, "vertex_index");
+  const PlyProperty* index_list = readable(named_indices) ? named_indices
+                                  : readable(named_index) ? named_index
+                                                          : nullptr;
+  if (!index_list) {
+    const PlyProperty* list = named_indices && named_indices->count_type ? named_indices
+                              : named_index && named_index->count_type   ? named_index
+                                                                         : nullptr;
+    if (!list) fail(path, "the PLY face element has no list property vertex_indices");
+    fail(path, "the PLY face list " + list->name + " holds " + std::string(list->type->name) +
                    " (CGAL's reader takes int or uint)");
+  }
 
   // Every element must fit in the bytes after the header before any of them is walked.
   PlyBody body(path, text.substr(position), format, line + 1);
@@ -494,9 +591,12 @@ MeshFileCounts check_ply(const std::string& path, std::string_view text) {
     for (const PlyProperty& property : element.properties)
       per_item += format == PlyFormat::Ascii ? kMinAsciiValueBytes
                                              : (property.count_type ? property.count_type : property.type)->bytes;
-    if (per_item == 0 && element.count > 0)
-      fail(path,
-           "the PLY element " + element.name + " has " + std::to_string(element.count) + " entries but no properties");
+    if (per_item == 0) {  // an element without properties takes no bytes: only an empty one is valid
+      if (element.count > 0)
+        fail(path, "the PLY element " + element.name + " has " + std::to_string(element.count) +
+                       " entries but no properties");
+      continue;
+    }
     if (element.count > (body.bytes_left() + 1 - needed) / per_item)
       fail(path, "the PLY header's " + std::to_string(element.count) + " " + element.name +
                      " elements cannot fit in the " + std::to_string(body.bytes_left()) + " bytes after the header");
