@@ -1,12 +1,18 @@
-"""One options contract: refine() takes its defaults from RefineOptions (refine_defaults()) and rejects unknown
-keywords and wrong types with ValueError naming the option; the add-on's option table takes the same defaults."""
+"""One options contract: docs/options.md, the module's refine_defaults(), the command line's --help and the add-on's
+option table agree, and refine() rejects unknown keywords and wrong types with ValueError naming the option."""
+import re
 import types
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 import _segrefine
 from meshes import grid
+from test_cli import run
+
+REPO = Path(__file__).resolve().parents[2]
+DASH = "—"
 
 
 def test_refine_defaults_are_the_keywords_refine_uses():
@@ -68,3 +74,59 @@ def test_addon_options_take_the_module_defaults(pipeline):
         assert isinstance(defaults[name], kind)
         if low is not None:
             assert low <= defaults[name] <= high, name
+
+
+def documented_options():
+    """Rows of docs/options.md's option table: {python keyword: (cli flag, add-on property, default text)}."""
+    text = (REPO / "docs" / "options.md").read_text()
+    table = text.split("| Python keyword | CLI flag | Add-on property | Default | Meaning |")[1].split("\n\n")[0]
+    rows = {}
+    for line in table.strip().splitlines()[1:]:
+        cells = [cell.strip().strip("`") for cell in line.strip().strip("|").split("|")]
+        rows[cells[0]] = (cells[1], cells[2], cells[3])
+    return rows
+
+
+def help_lines(command):
+    """{flag: help text} of `segrefine <command> --help`."""
+    result = run(command, "--help")
+    assert result.returncode == 0, result
+    lines = {}
+    for line in result.stdout.splitlines():
+        match = re.match(r"\s+(--[a-z-]+)\s*(.*)", line)
+        if match:
+            lines[match.group(1)] = match.group(2)
+    return lines
+
+
+def cli_default(value):
+    """A default as --help prints it (C++ ostream formatting, enum values with dashes)."""
+    if isinstance(value, str):
+        return value.replace("_", "-") + " (default)"
+    return "default %g" % value
+
+
+def test_every_option_is_documented_with_the_module_default(pipeline):
+    defaults = _segrefine.refine_defaults()
+    rows = documented_options()
+    assert list(rows) == list(defaults), "docs/options.md lists other options than refine_defaults()"
+    for name, (_, _, default) in rows.items():
+        assert default == repr(defaults[name]), "docs/options.md: %s defaults to %r" % (name, defaults[name])
+    assert {name for name, (_, prop, _) in rows.items() if prop != DASH} == set(pipeline.OPTION_SPECS)
+
+
+@pytest.mark.parametrize("command", ["refine", "cut"])
+def test_help_prints_the_core_defaults(command):
+    defaults = _segrefine.refine_defaults()
+    lines = help_lines(command)
+    for name, (flag, _, _) in documented_options().items():
+        if flag == DASH:
+            continue
+        assert flag in lines, "%s --help has no %s" % (command, flag)
+        value = defaults[name]
+        if isinstance(value, bool):
+            assert value is False, "%s: a flag can only switch on" % flag
+        elif value is None or value == 0 and name in ("gamma", "time_step"):
+            assert "automatic" in lines[flag], (flag, lines[flag])
+        else:
+            assert cli_default(value) in lines[flag], (flag, lines[flag])
