@@ -204,7 +204,7 @@ MeshFileCounts check_off(const std::string& path, std::string_view text) {
   if (rest.size() < 2 || rest.size() > 3)
     fail_at(path, lines.number(), "the OFF counts line must hold 'vertices faces [edges]'");
   // CGAL's reader always reads an edge count, from the next line when this one has none: it would take vertex 0's
-  // first coordinate for it and read the rest of the file shifted.
+  // first value for it and read vertex 0 from what is left of its line.
   if (rest.size() == 2)
     fail_at(path, lines.number(),
             "the OFF counts line holds 2 values; CGAL's reader needs 'vertices faces edges' (edges may be 0)");
