@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 #include <stdexcept>
 
 namespace segrefine {
@@ -691,6 +693,28 @@ bool LevelSetFlow::advance(Band& band, double dt) {
   return solve.converged && w.update.allFinite();
 }
 
+void LevelSetFlow::throw_diverged() const {
+  // An explicit step above the mesh's stability limit makes phi grow without bound (then NaN); a caller's
+  // time_step gets no mass scaling, so that is the caller's option to change.
+  std::ostringstream message;
+  message << std::setprecision(3) << "the flow diverged: ";
+  if (options_.divergence == Divergence::Paper)
+    message << "the paper's W_div is unstable on this mesh (divergence 'weak' is not)";
+  else if (options_.time_step > 0)
+    message << "time_step " << options_.time_step << " is too large for this mesh (0 = the automatic step)";
+  else
+    throw std::runtime_error("the level-set flow diverged at its automatic step (phi not finite)");
+  throw std::invalid_argument(message.str());
+}
+
+bool LevelSetFlow::bounded() const {
+  // Between reinitialisations phi stays within about the band's reach of its signed distances; far beyond it, or
+  // NaN, the step is unstable.
+  for (const auto& band : bands_)
+    if (band.phi.size() > 0 && !(band.phi.cwiseAbs().maxCoeff() <= 10 * reach_)) return false;
+  return true;
+}
+
 void LevelSetFlow::project() {
   const int rings = options_.band_rings;
   const auto& neighbours = ops_.topology.vertex_neighbors;
@@ -717,6 +741,7 @@ void LevelSetFlow::project() {
         m2 = value;
       }
     }
+    if (best < 0) throw_diverged();
     const double shift = 0.5 * (m1 + m2);
     for (int e = begin; e < end; ++e) bands_[entry_band_[e]].phi(entry_local_[e]) -= shift;
     const int v = band_vertices_[i];

@@ -229,6 +229,7 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
       bare_overhead += seconds_since(bare_start);
     }
     const auto period_start = thread_seconds();
+    if (!flow.bounded()) flow.throw_diverged();
     const ZeroLevelSet current = extract();
     const double energy = curve_energy(current, F, g);
     const bool stationary = convergence.end_period(current, energy, period_steps * flow.time_step());

@@ -1,6 +1,7 @@
 """Why the flow uses the weak (P1) divergence: composed with the paper's W_grad, the paper's W_div (Eq. 10) has
 growing modes on irregular meshes, so the level-set flow built on it fragments there; the weak form does not."""
 import numpy as np
+import pytest
 
 import _segrefine
 from meshes import grid, irregular_grid
@@ -45,11 +46,22 @@ def test_weak_divergence_keeps_a_shrinking_circle_round_on_an_irregular_mesh():
     assert r.std() < h / 5
 
 
-def test_paper_divergence_fragments_the_same_circle():
+def test_paper_divergence_diverges_on_the_same_circle_and_says_so():
+    # The paper's W_div is unstable on this irregular mesh at the step the weak form takes: phi grows without bound,
+    # and the run stops with the reason instead of returning fragments.
     V, F, labels, dt = circle_problem()
-    out = _segrefine.refine(V, F, labels, criterion="constriction", divergence="paper", time_step=dt, max_steps=40,
-                            convergence_tolerance=0)
-    assert len(out["curves"]) > 1
+    with pytest.raises(ValueError, match="diverged: the paper's W_div is unstable"):
+        _segrefine.refine(V, F, labels, criterion="constriction", divergence="paper", time_step=dt, max_steps=400,
+                          convergence_tolerance=0)
+
+
+def test_too_large_explicit_step_is_an_error_not_a_result():
+    # An explicit step 3x the regular grid's limit: phi blows up within a few periods; the run names time_step.
+    V, F = grid(30)
+    V[:, :2] -= 0.5
+    labels = (np.linalg.norm(V[F].mean(axis=1)[:, :2], axis=1) < 0.3).astype(np.int32)
+    with pytest.raises(ValueError, match="time_step .* is too large for this mesh"):
+        _segrefine.refine(V, F, labels, time_step=0.5 / 30 ** 2, max_steps=400)
 
 
 def test_automatic_steps_are_stable_on_distorted_meshes():

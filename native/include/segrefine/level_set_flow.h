@@ -104,6 +104,10 @@ class LevelSetFlow {
   void step();
   // True when a vertex on the last evolved ring of a band changed phase: reinitialise before the next step.
   bool band_exhausted() const { return band_exhausted_; }
+  // False when phi left the band's range or is not finite (an unstable step); throw_diverged() says why (a
+  // caller's too large time_step: std::invalid_argument).
+  bool bounded() const;
+  [[noreturn]] void throw_diverged() const;
 
   const IntVector& vertex_phases() const { return vertex_phases_; }
   // Vertices currently in `phase`.
