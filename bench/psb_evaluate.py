@@ -305,7 +305,7 @@ def write_tables(records, failed, out_dir, n_models):
 
 
 def time_by_size(records):
-    """Engine CPU seconds (precompute included) of the default runs, by mesh size: the 0.5 s target of issue 3."""
+    """Engine CPU seconds (precompute included) of the default runs, by mesh size: the 0.5 s target for 10K-30K vertices."""
     rows = [r for r in records if r["run"] == "explicit" and "vertices" in r]
     lines = ["\n## Engine time by mesh size (default explicit runs, all four inputs; CPU s, precompute included)\n\n"
              "| vertices | runs | median s | max s | under 0.5 s | converged |\n|---|---|---|---|---|---|\n"]

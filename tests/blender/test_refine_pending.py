@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""Add-on features that wait for the compiled core: the colour criterion (refine() with vertex_colours /
-corner_colours, issue 4) and keep_segments. They pass once refine() takes those keywords."""
+"""Add-on features that go through the compiled core's keywords: the colour criterion (refine() with vertex_colours
+/ corner_colours) and keep_segments."""
 import bpy
 import numpy as np
 from test_refine_native import sphere  # noqa: F401  (fixture)

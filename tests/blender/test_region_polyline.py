@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""Issue 4, interactive initial curves: the region a closed curve object drawn on the surface encloses
+"""Interactive initial curves: the region a closed curve object drawn on the surface encloses
 (pipeline.region_from_polyline, the segmentation source 'CURVE'), and refining from it through bpy.ops.segrefine."""
 import math
 

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""Issue 4: a texture given as an image and UVs gives the same curves as the equivalent per-corner colours.
+"""A texture given as an image and UVs gives the same curves as the equivalent per-corner colours.
 
 A UV sphere (its UV map squeezed into v in [0.1, 0.9] so that the image's repeat never blends its top and bottom rows)
 is painted through an image in two colours with a wavy boundary v = b(u). The same cap is refined with the colour

@@ -1,4 +1,4 @@
-// Criteria beyond concavity (issue 4): colour boundaries (Section 7.1), constrictions (Section 7.2), regions.
+// Criteria beyond concavity: colour boundaries (Section 7.1), constrictions (Section 7.2), regions.
 #include <gtest/gtest.h>
 
 #include <random>

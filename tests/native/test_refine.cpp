@@ -1,4 +1,4 @@
-// Properties of the refinement flow (issue 3): curve-shortening rates, constrictions, creases, topology events,
+// Properties of the refinement flow: curve-shortening rates, constrictions, creases, topology events,
 // junctions and odd cycles, energy decrease, points on faces, determinism, scheme agreement.
 #include <gtest/gtest.h>
 
