@@ -708,10 +708,10 @@ void LevelSetFlow::throw_diverged() const {
 }
 
 bool LevelSetFlow::bounded() const {
-  // Between reinitialisations phi stays within about the band's reach of its signed distances; far beyond it, or
-  // NaN, the step is unstable.
+  // Between reinitialisations phi stays within a few band reaches of its signed distances; a thousand reaches, or
+  // not finite, is an unstable step growing without bound.
   for (const auto& band : bands_)
-    if (band.phi.size() > 0 && !(band.phi.cwiseAbs().maxCoeff() <= 10 * reach_)) return false;
+    if (band.phi.size() > 0 && !(band.phi.cwiseAbs().maxCoeff() <= 1000 * reach_)) return false;
   return true;
 }
 

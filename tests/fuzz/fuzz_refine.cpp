@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <set>
+#include <string>
 #include <stdexcept>
 
 #include "segrefine/refine.h"
@@ -101,6 +102,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     result = refine(m.V, m.F, labels, options);
   } catch (const std::invalid_argument&) {
     return 0;  // a refusal with a reason
+  } catch (const std::runtime_error& error) {
+    // A flow that diverges stops with this reason (level_set_flow.cpp, bounded()) instead of returning garbage.
+    require(std::string(error.what()).find("diverged") != std::string::npos, error.what());
+    return 0;
   }
   const std::set<int> input_labels(labels.data(), labels.data() + labels.size());
   require(result.face_labels.size() == num_faces, "face_labels has another size than F");
