@@ -260,12 +260,7 @@ class SEGREFINE_OT_cut(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        obj = context.active_object
-        if obj is None or obj.type != 'MESH':
-            cls.poll_message_set("Select a mesh object")
-            return False
-        if context.mode != 'OBJECT':
-            cls.poll_message_set("Switch to Object Mode")
+        if not operators.poll_active_mesh(cls, context, ('OBJECT',)):
             return False
         if operators.modal_state["running"]:
             cls.poll_message_set("A refinement is running")
