@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# Sets everything up and runs all test tiers: GoogleTest, pytest on the module, pytest inside Blender 3.4.1 (and its
-# real UI under Xvfb), the sanitizer tier (ASan + UBSan) and the fuzz tier (libFuzzer), then the Blender tier again
-# in Blender 4.3.2 in a Debian trixie chroot (Python 3.13, CGAL 6).
+# Sets everything up and runs all test tiers: pyflakes (lint), GoogleTest, pytest on the module, pytest inside Blender
+# 3.4.1 (and its real UI under Xvfb), the sanitizer tier (ASan + UBSan) and the fuzz tier (libFuzzer), then the
+# Blender tier again in Blender 4.3.2 in a Debian trixie chroot (Python 3.13, CGAL 6).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
+# Lint tier: pyflakes over the Python sources (scripts/lint.py: Blender's property annotations, # noqa).
+/usr/bin/python3 scripts/lint.py addon tests bench scripts python
 scripts/build.sh
 ctest --test-dir build --output-on-failure -j2
 # Sanitizer tier: the GoogleTest binary and the CLI built with ASan + UBSan in build-asan; the GoogleTest suite, then
