@@ -16,6 +16,7 @@ Outputs of a run on object OBJ (all new data; earlier outputs of OBJ are replace
 Nothing else of the scene changes: active object, selection, active vertex group and attribute are kept.
 """
 import contextlib
+import json
 
 import bpy
 import numpy as np
@@ -26,6 +27,7 @@ LABEL_ATTRIBUTE = "segrefine_labels"
 GROUP_PREFIX = "segrefine_"
 OUTPUT_TAG = "segrefine_source"
 MESH_TAG = "segrefine_mesh"  # on the curve object: which mesh the run refined (mesh_description)
+RESULTS_TAG = "segrefine_results"  # on the curve object: the run's results.summarise, as JSON
 
 # Segmentation sources: identifier, label, description (the panel's enum).
 SEGMENTATION_SOURCES = (
@@ -227,6 +229,23 @@ def read_face_labels(obj, source, attribute_name="", vertex_group="", colour_sou
     if source == 'CURVE':
         return curve_region_labels(obj, region_curve, mesh_arrays or read_mesh(obj, mesh))
     raise InputError("unknown segmentation source %r" % source)
+
+
+def segment_names(obj, source, vertex_group="", region_curve=None):
+    """The user's name of each label that `source` gives (label: name), where the source names them: material slots,
+    face maps (Blender < 4.0) and the regions; other labels go by their number."""
+    if source == 'MATERIAL':
+        return {index: slot.material.name if slot.material else "slot %d" % (index + 1)
+                for index, slot in enumerate(obj.material_slots)}
+    if source == 'FACE_MAPS' and hasattr(obj, "face_maps"):
+        return {face_map.index: face_map.name for face_map in obj.face_maps}
+    if source == 'SELECTION':
+        return {1: "selected", 0: "unselected"}
+    if source == 'VERTEX_GROUP':
+        return {1: vertex_group, 0: "outside %s" % vertex_group}
+    if source == 'CURVE' and region_curve is not None:
+        return {0: region_curve.name}
+    return {}
 
 
 def curve_loops(curve_object, matrix):
@@ -455,10 +474,10 @@ def base_mesh_labels(obj, mesh_arrays, result):
     return polygon_labels, vertex_labels
 
 
-def write_outputs(obj, mesh_arrays, result, curve_thickness=0.15, colour=(0.05, 0.25, 1.0)):
+def write_outputs(obj, mesh_arrays, result, curve_thickness=0.15, summary=None, colour=(0.05, 0.25, 1.0)):
     """Replace `obj`'s earlier outputs with the outputs of `result` (pipeline.RefineResult) on `mesh_arrays` (the
-    mesh that was refined: base or evaluated). All or nothing: if building fails half-way, what was built is removed
-    again and the old outputs stay."""
+    mesh that was refined: base or evaluated), keeping `summary` (results.summarise) on the curve object. All or
+    nothing: if building fails half-way, what was built is removed again and the old outputs stay."""
     created = []
     mesh = obj.data
     polygon_labels, vertex_labels = base_mesh_labels(obj, mesh_arrays, result)
@@ -479,6 +498,8 @@ def write_outputs(obj, mesh_arrays, result, curve_thickness=0.15, colour=(0.05, 
     remove_outputs(obj)
     curve_object[OUTPUT_TAG] = obj.name
     curve_object[MESH_TAG] = mesh_description(mesh_arrays)
+    if summary is not None:
+        curve_object[RESULTS_TAG] = json.dumps(summary)
     curve_object.parent = obj
     curve_object.matrix_parent_inverse.identity()
     curve_object.name = name
@@ -517,6 +538,13 @@ def last_run_mesh(obj):
     """mesh_description of obj's latest run (from its curve object), or None."""
     curve_objects = find_outputs(obj)[0] if obj is not None and obj.type == 'MESH' else []
     return curve_objects[0].get(MESH_TAG) if curve_objects else None
+
+
+def last_results(obj):
+    """The results.summarise of obj's latest run (from its curve object), or None."""
+    curve_objects = find_outputs(obj)[0] if obj is not None and obj.type == 'MESH' else []
+    text = curve_objects[0].get(RESULTS_TAG) if curve_objects else None
+    return json.loads(text) if text else None
 
 
 def mesh_problem(obj, source='BASE'):

@@ -12,7 +12,7 @@ import bpy
 import numpy as np
 from bpy.props import BoolProperty, StringProperty
 
-from . import blender_io, mesh_check, native, pipeline, properties
+from . import blender_io, mesh_check, native, pipeline, properties, results
 
 # What the running modal operator shows; read by the panel and the UI test.
 modal_state = {"running": False, "object": "", "fraction": 0.0, "preview_updates": 0, "preview_points": 0,
@@ -40,10 +40,13 @@ class Job:
                 settings.get("region_curve"), mesh, self.mesh)
         self.vertex_colours = colours.get("vertex_colours") if colours else None
         self.corner_colours = colours.get("corner_colours") if colours else None
+        self.names = blender_io.segment_names(obj, settings["segmentation_source"], settings["vertex_group"],
+                                              settings.get("region_curve"))
         self.core_mesh = mesh_check.CoreMesh(self.mesh, mesh_check.metric_matrix(obj.matrix_world))
         self.options = properties.refine_options(settings)
         self.thickness = settings["curve_thickness"]
         self.result = None
+        self.summary = None
 
     def run(self, progress=None):
         core = self.core_mesh
@@ -58,12 +61,14 @@ class Job:
         except ValueError as error:
             raise type(error)(core.core_message(str(error))) from error
         self.result = core.object_result(result)
+        self.summary = results.summarise(self.result.report, self.polygon_labels, self.result.polygon_labels,
+                                         self.names, blender_io.mesh_description(self.mesh),
+                                         self.options["keep_segments"])
         return self.result
 
     def line(self):
-        """The result line: the run's report and which mesh it refined."""
-        return "%s, %s" % (pipeline.report_line(self.name, self.result.report),
-                           blender_io.mesh_description(self.mesh))
+        """The result line: how the run ended, what changed, what it took and which mesh it refined."""
+        return results.line(self.name, self.summary)
 
 
 def target_objects(context, settings, names=""):
@@ -130,7 +135,7 @@ def write_all(context, jobs):
         bpy.ops.object.mode_set(mode='OBJECT')
     try:
         for job in jobs:
-            blender_io.write_outputs(job.object, job.mesh, job.result, job.thickness)
+            blender_io.write_outputs(job.object, job.mesh, job.result, job.thickness, job.summary)
     finally:
         if in_edit_mode:
             bpy.ops.object.mode_set(mode='EDIT')
@@ -144,6 +149,15 @@ def run_synchronously(context, objects, settings):
     for job in jobs:
         print(job.line(), flush=True)
     return jobs
+
+
+def result_messages(jobs):
+    """The operator's reports after a run: the result line, then each object's warnings."""
+    level = results.report_level([job.summary for job in jobs])
+    messages = [(level, "; ".join(job.line() for job in jobs))]
+    messages += [('WARNING', "segrefine: %s: %s" % (job.name, warning)) for job in jobs
+                 for warning in job.summary["warnings"]]
+    return messages
 
 
 def _message(error):
@@ -193,9 +207,8 @@ class SEGREFINE_OT_refine(bpy.types.Operator):
         except _expected_errors() as error:
             self.report({'ERROR'}, _message(error))
             return {'CANCELLED'}
-        reports = [job.result.report for job in jobs]
-        self.report({pipeline.report_level(reports)},
-                    "; ".join(job.line() for job in jobs))
+        for level, text in result_messages(jobs):
+            self.report({level}, text)
         return {'FINISHED'}
 
     def invoke(self, context, event):
@@ -286,11 +299,9 @@ class SEGREFINE_OT_refine(bpy.types.Operator):
             write_all(context, self._jobs)
         except _expected_errors() as error:
             return self._finish(context, {'CANCELLED'}, ('ERROR', _message(error)))
-        line = "; ".join(job.line() for job in self._jobs)
-        level = pipeline.report_level([job.result.report for job in self._jobs])
-        return self._finish(context, {'FINISHED'}, (level, line))
+        return self._finish(context, {'FINISHED'}, *result_messages(self._jobs))
 
-    def _finish(self, context, status, message):
+    def _finish(self, context, status, *messages):
         window_manager = context.window_manager
         window_manager.event_timer_remove(self._timer)
         window_manager.progress_end()
@@ -298,8 +309,9 @@ class SEGREFINE_OT_refine(bpy.types.Operator):
         self._batch = None
         modal_state["running"] = False
         self._tag_redraw(context)
-        self.report({message[0]}, message[1])
-        print(message[1], flush=True)
+        for level, text in messages:
+            self.report({level}, text)
+            print(text, flush=True)
         return status
 
     def cancel(self, context):  # Blender ends the operator (window closed, file loaded)

@@ -177,6 +177,19 @@ def polygon_labels_from_triangles(triangle_labels, triangle_polygons, triangle_a
     return result
 
 
+def boundary_length(V, F, triangle_labels):
+    """Total length of the mesh edges between triangles of different labels (unlabelled, -1, counts as one)."""
+    edges, triangle_edges = mesh_edges(F)
+    sides = triangle_edges.ravel()
+    labels = np.repeat(np.asarray(triangle_labels), 3)
+    order = np.argsort(sides, kind="stable")
+    sides, labels = sides[order], labels[order]
+    shared = (sides[1:] == sides[:-1]) & (labels[1:] != labels[:-1])
+    ends = edges[sides[1:][shared]]
+    V = np.asarray(V, dtype=np.float64)
+    return float(np.linalg.norm(V[ends[:, 0]] - V[ends[:, 1]], axis=1).sum())
+
+
 def triangle_areas(V, F):
     return 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]), axis=1)
 
@@ -374,6 +387,7 @@ def refine_mesh(mesh, polygon_labels, options=None, vertex_colours=None, corner_
             kwargs["corner_colours"] = np.ascontiguousarray(corner_colours, dtype=np.float64)
     if progress is not None:
         kwargs["progress"] = progress
+    length_before = boundary_length(mesh.V, mesh.F, triangle_labels)
     start = time.perf_counter()
     result = refine(np.ascontiguousarray(mesh.V, dtype=np.float64), np.ascontiguousarray(mesh.F, dtype=np.int32),
                     triangle_labels, **kwargs)
@@ -381,7 +395,8 @@ def refine_mesh(mesh, polygon_labels, options=None, vertex_colours=None, corner_
     polygon_result = polygon_labels_from_triangles(face_labels, mesh.triangle_polygons,
                                                    triangle_areas(mesh.V, mesh.F), mesh.polygon_count)
     report = dict(result["report"])
-    report.setdefault("seconds", time.perf_counter() - start)
+    report["wall_seconds"] = time.perf_counter() - start
+    report["boundary_length_before"] = length_before
     # The core names segments by their compact index: the report speaks in the user's label values.
     report["events"] = [dict(e, label=int(values[e["label"]]) if 0 <= e["label"] < values.size else e["label"])
                         for e in report.get("events", [])]
@@ -401,36 +416,3 @@ def user_values(compact, values):
     extra = compact >= values.size
     out[extra] = (values.max() + 1 + compact[extra] - values.size).astype(np.int32)
     return out
-
-
-def stopped_at_cap(report):
-    """True when the run ended at the step cap: its boundaries were still moving."""
-    return report.get("reason") == "step cap"
-
-
-def report_level(reports):
-    """The level of the operator's result message: a run stopped at the step cap is a warning."""
-    return 'WARNING' if any(stopped_at_cap(r) for r in reports) else 'INFO'
-
-
-def report_line(name, report):
-    """One human line about a finished run: how it ended, what changed, what it cost."""
-    parts = ["%s: %s steps" % (name, report.get("steps", "?"))]
-    if stopped_at_cap(report):
-        parts.append("stopped at the step cap before the boundaries settled (raise Max Steps)")
-    elif report.get("reason"):
-        parts.append(str(report["reason"]))
-    for kind in ("vanished", "split", "merged"):
-        labels = sorted({e["label"] for e in report.get("events", []) if e.get("kind") == kind})
-        if labels:
-            parts.append("segment%s %s %s" % ("s" if len(labels) > 1 else "", " ".join(map(str, labels)), kind))
-    if "curve_count" in report:
-        parts.append("%s curves" % report["curve_count"])
-    if "curve_length" in report:
-        parts.append("length %.4g" % report["curve_length"])
-    if "seconds" in report:
-        seconds = report["seconds"]
-        if isinstance(seconds, dict):
-            seconds = seconds.get("total", sum(seconds.get(phase, 0.0) for phase in ("precompute", "flow", "output")))
-        parts.append("%.2f s" % seconds)
-    return ", ".join(parts)

@@ -2,7 +2,7 @@
 """The View3D sidebar tab "segrefine"."""
 import bpy
 
-from . import blender_io, native, operators
+from . import blender_io, native, operators, results
 
 
 class SegrefinePanelMixin:
@@ -96,6 +96,25 @@ class SEGREFINE_PT_parameters(SegrefinePanelMixin, bpy.types.Panel):
         layout.label(text=native.describe())
 
 
-classes = (SEGREFINE_PT_main, SEGREFINE_PT_parameters)
+class SEGREFINE_PT_results(SegrefinePanelMixin, bpy.types.Panel):
+    bl_label = "Results"
+    bl_parent_id = "SEGREFINE_PT_main"
+
+    @classmethod
+    def poll(cls, context):
+        return blender_io.last_results(context.active_object) is not None
+
+    def draw(self, context):
+        summary = blender_io.last_results(context.active_object)
+        box = self.layout.box()
+        for label, text, icon in results.rows(summary):
+            row = box.split(factor=0.4)
+            row.label(text=label)
+            row.label(text=text, icon=icon)
+        for warning in summary["warnings"]:
+            box.label(text=warning, icon='ERROR')
+
+
+classes = (SEGREFINE_PT_main, SEGREFINE_PT_results, SEGREFINE_PT_parameters)
 
 register, unregister = bpy.utils.register_classes_factory(classes)

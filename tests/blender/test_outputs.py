@@ -147,7 +147,7 @@ def test_failing_run_leaves_scene_unchanged_and_reports(addon, fake, grid, capfd
 def test_progress_lines_in_background(addon, fake, grid, capfd):
     bpy.ops.segrefine.refine()
     out = capfd.readouterr().out
-    assert "segrefine: Grid   0%" in out and "segrefine: Grid  90%" in out and "Grid: 10 steps" in out
+    assert "segrefine: Grid   0%" in out and "segrefine: Grid  90%" in out and "Grid: converged in 10 steps" in out
 
 
 def test_every_selected_object_gets_its_own_outputs(addon, fake, grid):

@@ -125,10 +125,10 @@ def test_auto_segment_then_refine(addon, scene):
 def test_result_message_warns_at_the_step_cap_and_names_vanished_segments(addon, sphere):
     scene = bpy.context.scene.segrefine
     scene.max_steps = 40  # one period: the boundary is still moving
-    capped = run(addon, sphere).result.report
-    assert capped["reason"] == "step cap"
-    assert "stopped at the step cap" in addon.pipeline.report_line("Sphere", capped)
-    assert addon.pipeline.report_level([capped]) == 'WARNING'
+    capped = run(addon, sphere)
+    assert capped.result.report["reason"] == "step cap"
+    assert "stopped at the step cap" in capped.line() and "raise Max Steps" in capped.line()
+    assert addon.results.report_level([capped.summary]) == 'WARNING'
     # A small disc in label 9 on the sphere's side: the sliver rule lets it vanish, and the line says so in the
     # user's label value.
     centres = polygon_centres(sphere)
@@ -139,10 +139,11 @@ def test_result_message_warns_at_the_step_cap_and_names_vanished_segments(addon,
     set_face_int_attribute(sphere, "parts_with_disc", labels)
     scene.attribute_name = "parts_with_disc"
     scene.max_steps = -1  # the automatic cap
-    report = run(addon, sphere).result.report
+    job = run(addon, sphere)
+    report = job.result.report
     assert report["converged"]
     vanished = [e["label"] for e in report["events"] if e["kind"] == "vanished"]
     assert vanished == [9]
-    line = addon.pipeline.report_line("Sphere", report)
+    line = job.line()
     assert "segment 9 vanished" in line and "step cap" not in line
-    assert addon.pipeline.report_level([report]) == 'INFO'
+    assert addon.results.report_level([job.summary]) == 'INFO'

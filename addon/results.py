@@ -1,0 +1,101 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""What a run did to one object, in the user's terms (no bpy): the summary the results box shows, the result line and
+the warnings the operator reports.
+
+A summary is a plain dict (it is stored as JSON on the output curve object): segments before and after, the
+segments that vanished, split or merged named by the user's labels, the boundary length before and after (world
+space), how the run ended and what to do about it, the wall time and which mesh was refined.
+"""
+
+TOPOLOGY_EVENTS = ("vanished", "split", "merged")
+
+
+def stopped_at_cap(report):
+    """True when the run ended at the step cap: its boundaries were still moving."""
+    return report.get("reason") == "step cap"
+
+
+def outcome(report):
+    """(converged, what happened, what to do or ""), from the core's report."""
+    steps = report.get("steps", 0)
+    if report.get("max_steps") == 0:
+        return False, "No flow (Max Steps is 0)", "Set Max Steps to Automatic to refine"
+    if stopped_at_cap(report):
+        return False, "Stopped at the step cap (%d steps)" % steps, \
+            "The boundaries were still moving: raise Max Steps (or set it to Automatic) and run again"
+    if report.get("converged"):
+        return True, "Converged in %d steps" % steps, ""
+    reason = report.get("reason") or "stopped"
+    return False, "%s after %d steps" % (reason[:1].upper() + reason[1:], steps), ""
+
+
+def summarise(report, labels_before, labels_after, names=None, mesh="", keep_segments=False):
+    """The summary of a run: `report` the core's (user label values), `labels_before`/`labels_after` the segment
+    labels present before and after (-1 = unlabelled is no segment), `names` the user's name of each label (default:
+    the number), `mesh` which mesh was refined (blender_io.mesh_description)."""
+    names = names or {}
+
+    def named(labels):
+        return [names.get(int(label), str(int(label))) for label in sorted({int(label) for label in labels})]
+
+    converged, ended, advice = outcome(report)
+    summary = {
+        "segments_before": len({int(label) for label in labels_before if label >= 0}),
+        "segments_after": len({int(label) for label in labels_after if label >= 0}),
+        "length_before": float(report.get("boundary_length_before", 0.0)),
+        "length_after": float(report.get("curve_length", 0.0)),
+        "converged": converged, "steps": int(report.get("steps", 0)), "ended": ended, "advice": advice,
+        "seconds": float(report.get("wall_seconds", 0.0)), "mesh": mesh,
+        "loose_vertices": int(report.get("loose_vertices", 0)),
+    }
+    for kind in TOPOLOGY_EVENTS:
+        summary[kind] = named(e["label"] for e in report.get("events", ()) if e.get("kind") == kind)
+    summary["warnings"] = _warnings(summary, keep_segments)
+    return summary
+
+
+def _warnings(summary, keep_segments):
+    warnings = []
+    if summary["advice"]:
+        warnings.append("%s: %s" % (summary["ended"], summary["advice"]))
+    if summary["vanished"] and not keep_segments:
+        warnings.append("segment%s %s vanished (turn on Keep Segments to keep every segment)"
+                        % ("s" if len(summary["vanished"]) > 1 else "", ", ".join(summary["vanished"])))
+    if summary["loose_vertices"]:
+        warnings.append("%d loose vertices were left out (they get no label)" % summary["loose_vertices"])
+    return warnings
+
+
+def rows(summary):
+    """The results box: (label, text, icon) rows, short enough for the default sidebar width."""
+    out = [("Segments", "%d \u2192 %d" % (summary["segments_before"], summary["segments_after"]), 'NONE')]
+    for kind in TOPOLOGY_EVENTS:
+        if summary[kind]:
+            out.append((kind.capitalize(), ", ".join(summary[kind]), 'ERROR' if kind == "vanished" else 'NONE'))
+    out.append(("Boundary", "%.4g \u2192 %.4g" % (summary["length_before"], summary["length_after"]), 'NONE'))
+    out.append(("Result", "Converged" if summary["converged"] else "Not converged",
+                'CHECKMARK' if summary["converged"] else 'ERROR'))
+    out.append(("Steps", str(summary["steps"]), 'NONE'))
+    out.append(("Time", "%.1f s" % summary["seconds"], 'NONE'))
+    out.append(("Mesh", summary["mesh"], 'NONE'))
+    return out
+
+
+def line(name, summary):
+    """The one-line result message of a run."""
+    parts = ["%s: %s" % (name, summary["ended"][:1].lower() + summary["ended"][1:])]
+    if summary["advice"]:
+        parts.append(summary["advice"][:1].lower() + summary["advice"][1:])
+    for kind in TOPOLOGY_EVENTS:
+        if summary[kind]:
+            parts.append("segment%s %s %s" % ("s" if len(summary[kind]) > 1 else "", " ".join(summary[kind]), kind))
+    parts.append("segments %d -> %d" % (summary["segments_before"], summary["segments_after"]))
+    parts.append("length %.4g -> %.4g" % (summary["length_before"], summary["length_after"]))
+    parts.append("%.2f s" % summary["seconds"])
+    parts.append(summary["mesh"])
+    return ", ".join(parts)
+
+
+def report_level(summaries):
+    """The level of the operator's result message: a run that stopped before it settled is a warning."""
+    return 'WARNING' if any(not s["converged"] for s in summaries) else 'INFO'

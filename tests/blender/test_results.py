@@ -1,0 +1,54 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+"""The results of a run as the results box shows them, with the compiled core: a segment that vanishes is named by
+the user's label (a material), boundary lengths, the outcome and its advice, wall time, the mesh used."""
+import bpy
+import numpy as np
+import pytest
+from helpers import polygon_centres, sphere_object
+
+
+@pytest.fixture
+def painted(scene):
+    """A sphere in two materials split along a wavy line, with a small disc in a third one (it vanishes)."""
+    obj = sphere_object(subdivisions=3)
+    for name in ("Skin", "Shirt", "Button"):
+        obj.data.materials.append(bpy.data.materials.new(name))
+    centres = polygon_centres(obj)
+    labels = (centres[:, 2] > 0.3 * np.sin(3 * np.arctan2(centres[:, 1], centres[:, 0]))).astype(np.int32)
+    labels[np.linalg.norm(centres - [1, 0, 0], axis=1) < 0.3] = 2
+    obj.data.polygons.foreach_set("material_index", labels)
+    scene.segrefine.segmentation_source = 'MATERIAL'
+    return obj
+
+
+def test_results_name_the_vanished_segment(addon, painted, capfd):
+    assert bpy.ops.segrefine.refine() == {'FINISHED'}
+    summary = addon.blender_io.last_results(painted)
+    assert summary["segments_before"] == 3 and summary["segments_after"] == 2
+    assert summary["vanished"] == ["Button"] and summary["split"] == [] and summary["merged"] == []
+    assert summary["converged"] and summary["advice"] == ""
+    # World-space lengths: the initial boundary zigzags along edges, the refined one is shorter.
+    assert 0 < summary["length_after"] < summary["length_before"]
+    assert summary["seconds"] > 0 and summary["mesh"] == "evaluated mesh (no modifiers)"
+    assert summary["warnings"] == ["segment Button vanished (turn on Keep Segments to keep every segment)"]
+    rows = {label: text for label, text, _ in addon.results.rows(summary)}
+    assert rows["Segments"] == "3 \u2192 2" and rows["Vanished"] == "Button" and rows["Result"] == "Converged"
+    out = capfd.readouterr()
+    assert "segment Button vanished" in out.out + out.err
+
+
+def test_results_say_what_to_do_at_the_step_cap(addon, painted):
+    bpy.context.scene.segrefine.max_steps = 40
+    bpy.context.scene.segrefine.mesh_source = 'BASE'
+    assert bpy.ops.segrefine.refine() == {'FINISHED'}
+    summary = addon.blender_io.last_results(painted)
+    assert not summary["converged"] and summary["steps"] == 40
+    assert "raise Max Steps" in summary["advice"] and summary["mesh"] == "base mesh"
+    assert summary["warnings"][0].startswith("Stopped at the step cap (40 steps)")
+
+
+def test_a_second_run_replaces_the_results(addon, painted):
+    bpy.context.scene.segrefine.keep_segments = True
+    assert bpy.ops.segrefine.refine() == {'FINISHED'}
+    summary = addon.blender_io.last_results(painted)
+    assert summary["vanished"] == [] and summary["segments_after"] == 3 and summary["warnings"] == []
