@@ -60,6 +60,16 @@ add_custom_target(addon_stage ALL
   COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/blender_manifest.toml ${SEGREFINE_ADDON_STAGE}/
   DEPENDS _segrefine
   COMMENT "Staging the add-on package in ${SEGREFINE_ADDON_STAGE}")
+# The Python package (segrefine.batch) with the module beside it: PYTHONPATH=build/python. Not build/segrefine,
+# which is the command line, nor build/addon, whose package of the same name is the Blender add-on.
+set(SEGREFINE_PYTHON_STAGE ${PROJECT_BINARY_DIR}/python)
+add_custom_target(python_stage ALL
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${SEGREFINE_PYTHON_STAGE}/segrefine
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/python/segrefine ${SEGREFINE_PYTHON_STAGE}/segrefine
+  COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:_segrefine> ${SEGREFINE_PYTHON_STAGE}/
+  DEPENDS _segrefine
+  COMMENT "Staging the segrefine Python package in ${SEGREFINE_PYTHON_STAGE}")
+
 
 # Command-line tools.
 file(GLOB SEGREFINE_TOOLS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/native/tools/*.cpp)

@@ -17,6 +17,28 @@ py::array_t<std::int32_t> to_int32_array(const IntVector& v) {
   return out;
 }
 
+// A str or os.PathLike naming a file, as text.
+std::string to_path(const py::object& path_like) {
+  if (!py::isinstance<py::str>(path_like) && !py::hasattr(path_like, "__fspath__"))
+    throw std::invalid_argument("path must be a str or os.PathLike, got " +
+                                std::string(py::str(py::type::handle_of(path_like).attr("__name__"))));
+  const py::object fspath = py::module_::import("os").attr("fspath")(path_like);
+  if (!py::isinstance<py::str>(fspath)) throw std::invalid_argument("path must name a file as text, not bytes");
+  return fspath.cast<std::string>();
+}
+
+// refine()'s curves (dicts with points (k, 3) and closed) as polylines.
+std::vector<CurvePolyline> to_polylines(const py::iterable& curves) {
+  std::vector<CurvePolyline> out;
+  for (const py::handle& c : curves) {
+    CurvePolyline p;
+    p.points = to_vertices(c["points"]);
+    p.closed = c["closed"].cast<bool>();
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
 }  // namespace
 
 void bind_io(py::module_& m) {
@@ -30,12 +52,7 @@ void bind_io(py::module_& m) {
       "read_mesh",
       [](const py::object& path_like, const py::kwargs& extra) {
         refuse_unknown_keywords(extra, "read_mesh", "path");
-        if (!py::isinstance<py::str>(path_like) && !py::hasattr(path_like, "__fspath__"))
-          throw std::invalid_argument("path must be a str or os.PathLike, got " +
-                                      std::string(py::str(py::type::handle_of(path_like).attr("__name__"))));
-        const py::object fspath = py::module_::import("os").attr("fspath")(path_like);
-        if (!py::isinstance<py::str>(fspath)) throw std::invalid_argument("path must name a file as text, not bytes");
-        const std::string path = fspath.cast<std::string>();
+        const std::string path = to_path(path_like);
         Vertices V;
         Faces F;
         {
@@ -52,6 +69,39 @@ void bind_io(py::module_& m) {
       "Reads an OFF, OBJ or PLY mesh (CGAL's readers, after a check of the whole file): (V float64 (n, 3),\n"
       "F int32 (m, 3)). Polygons become fans of triangles. path: str or os.PathLike. Raises ValueError('<path>:\n"
       "<reason>' or '<path>:<line>: <reason>') on missing, empty, malformed or unreadable files.");
+  m.def(
+      "read_labels",
+      [](const py::object& path_like, Eigen::Index faces) {
+        const std::string path = to_path(path_like);
+        IntVector labels;
+        {
+          py::gil_scoped_release release;
+          labels = read_labels(path, faces);
+        }
+        return to_int32_array(labels);
+      },
+      py::arg("path"), py::arg("faces"),
+      "Reads a Princeton .seg file, one integer label per face (-1 = unlabelled): int32 (faces,). Raises\n"
+      "ValueError('<path>:<line>: <reason>') for a non-integer line, a label below -1 or a count other than faces.");
+  m.def(
+      "write_labels",
+      [](const py::object& path_like, const py::object& labels) {
+        const std::string path = to_path(path_like);
+        const IntVector l = to_int_vector(labels, "labels", static_cast<py::ssize_t>(py::len(labels)));
+        py::gil_scoped_release release;
+        write_labels(path, l);
+      },
+      py::arg("path"), py::arg("labels"), "Writes integer (m,) labels as a .seg file (one per line), as the CLI does.");
+  m.def(
+      "write_curves_obj",
+      [](const py::object& path_like, const py::iterable& curves) {
+        const std::string path = to_path(path_like);
+        const std::vector<CurvePolyline> polylines = to_polylines(curves);
+        py::gil_scoped_release release;
+        write_curves_obj(path, polylines);
+      },
+      py::arg("path"), py::arg("curves"),
+      "Writes refine()'s curves (dicts with points (k, 3) and closed) as OBJ polylines, as the CLI's --out-curves.");
   m.def(
       "segment_sdf",
       [](const py::object& V, const py::object& F, const py::object& clusters_option,
