@@ -13,7 +13,7 @@ from meshes import icosphere
 
 REPO = Path(__file__).resolve().parents[2]
 # The staged package with the module beside it (CMake's python_stage).
-STAGE = Path(os.environ.get("SEGREFINE_BUILD", REPO / "build")) / "python"
+STAGE = (Path(os.environ.get("SEGREFINE_BUILD", REPO / "build")) / "python").resolve()
 ENV = {**os.environ, "PYTHONPATH": str(STAGE)}
 BATCH = [sys.executable, "-m", "segrefine.batch"]
 
