@@ -40,12 +40,13 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
 find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
 find_package(pybind11 CONFIG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)  # the refine report's JSON (report_json.cpp)
 
 # Core library. CGAL is confined to the files in SEGREFINE_CGAL_SOURCES (slow to compile).
 file(GLOB SEGREFINE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/native/src/*.cpp)
 add_library(segrefine_core STATIC ${SEGREFINE_SOURCES})
 target_include_directories(segrefine_core PUBLIC ${PROJECT_SOURCE_DIR}/native/include)
-target_link_libraries(segrefine_core PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL)
+target_link_libraries(segrefine_core PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL nlohmann_json::nlohmann_json)
 target_compile_options(segrefine_core PRIVATE -Wall -Wextra)
 
 # Python module, staged with the add-on sources as an importable package: build/addon/segrefine.
@@ -77,7 +78,8 @@ add_custom_target(python_stage ALL
 file(GLOB SEGREFINE_TOOLS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/native/tools/*.cpp)
 if(SEGREFINE_TOOLS)
   add_executable(segrefine ${SEGREFINE_TOOLS})
-  target_link_libraries(segrefine PRIVATE segrefine_core)
+  find_package(CLI11 2 CONFIG REQUIRED)  # the command-line parser (cli_common.cpp)
+  target_link_libraries(segrefine PRIVATE segrefine_core nlohmann_json::nlohmann_json CLI11::CLI11)
   install(TARGETS segrefine RUNTIME DESTINATION bin)
 endif()
 

@@ -25,20 +25,20 @@ from . import mesh_check, pipeline
 
 LABEL_ATTRIBUTE = "segrefine_labels"
 GROUP_PREFIX = "segrefine_"
-OUTPUT_TAG = "segrefine_source"
+OUTPUT_TAG = "segrefine_source"  # on the curve object: its source object (a reference, not a name)
 MESH_TAG = "segrefine_mesh"  # on the curve object: which mesh the run refined (mesh_description)
 RESULTS_TAG = "segrefine_results"  # on the curve object: the run's results.summarise, as JSON
 
 # Segmentation sources: identifier, label, description (the panel's enum).
 SEGMENTATION_SOURCES = (
     ("FACE_MAPS", "Face Maps", "Face maps (Blender < 4.0) or the INT attribute 'face_maps' they become in 4.0+"),
-    ("ATTRIBUTE", "Face Attribute", "An INT face attribute (labels) or a BOOLEAN one (a region)"),
+    ("ATTRIBUTE", "Attribute", "An INT face attribute (labels) or a BOOLEAN one (a region)"),
     ("MATERIAL", "Materials", "The material index of each face"),
-    ("FACE_SETS", "Sculpt Face Sets", "Sculpt face sets ('.sculpt_face_set', Blender 3.5+)"),
-    ("SELECTION", "Selected Faces", "The faces selected in edit mode, as a region"),
+    ("FACE_SETS", "Face Sets", "Sculpt face sets ('.sculpt_face_set', Blender 3.5+)"),
+    ("SELECTION", "Selection", "The faces selected in edit mode, as a region"),
     ("VERTEX_GROUP", "Vertex Group", "A vertex group, as a region (faces whose vertices all weigh at least 0.5)"),
-    ("COLOUR_REGIONS", "Colour Regions", "Regions of similar colour in the chosen colour source"),
-    ("CURVE", "Curve Region", "The region a closed curve object drawn on the surface encloses (the smaller side), "
+    ("COLOUR_REGIONS", "By Colour", "Regions of similar colour in the chosen colour source (Colours)"),
+    ("CURVE", "Curve", "The region a closed curve object drawn on the surface encloses (the smaller side), "
      "the rest unlabelled"),
 )
 MESH_SOURCES = (
@@ -48,8 +48,8 @@ MESH_SOURCES = (
 )
 COLOUR_SOURCES = (
     ("NONE", "None", "No colours"),
-    ("ATTRIBUTE", "Colour Attribute", "A colour attribute (point or face corner, byte or float)"),
-    ("IMAGE", "Image Texture", "An image sampled through the active UV map"),
+    ("ATTRIBUTE", "Attribute", "A colour attribute (point or face corner, byte or float)"),
+    ("IMAGE", "Image", "An image texture sampled through the active UV map"),
 )
 
 
@@ -372,8 +372,7 @@ def output_name(obj):
 
 def find_outputs(obj):
     """Earlier outputs of `obj`: (curve objects, vertex groups, face attribute or None)."""
-    curve_objects = [candidate for candidate in bpy.data.objects
-                     if candidate.get(OUTPUT_TAG) == obj.name and candidate.parent == obj]
+    curve_objects = [candidate for candidate in bpy.data.objects if candidate.get(OUTPUT_TAG) == obj]
     groups = [group for group in obj.vertex_groups if group.name.startswith(GROUP_PREFIX)]
     return curve_objects, groups, obj.data.attributes.get(LABEL_ATTRIBUTE)
 
@@ -496,7 +495,7 @@ def write_outputs(obj, mesh_arrays, result, curve_thickness=0.15, summary=None, 
         raise
     # From here on only steps that cannot fail on valid data: the old outputs go, the new ones are attached.
     remove_outputs(obj)
-    curve_object[OUTPUT_TAG] = obj.name
+    curve_object[OUTPUT_TAG] = obj
     curve_object[MESH_TAG] = mesh_description(mesh_arrays)
     if summary is not None:
         curve_object[RESULTS_TAG] = json.dumps(summary)
@@ -541,10 +540,12 @@ def last_run_mesh(obj):
 
 
 def last_results(obj):
-    """The results.summarise of obj's latest run (from its curve object), or None."""
-    curve_objects = find_outputs(obj)[0] if obj is not None and obj.type == 'MESH' else []
-    text = curve_objects[0].get(RESULTS_TAG) if curve_objects else None
-    return json.loads(text) if text else None
+    """The results.summarise of the latest run on `obj` (a mesh, or its output curve object), or None."""
+    if obj is not None and obj.type == 'MESH':
+        curve_objects = find_outputs(obj)[0]
+        obj = curve_objects[0] if curve_objects else None
+    text = obj.get(RESULTS_TAG) if obj is not None else None
+    return json.loads(text) if isinstance(text, str) else None
 
 
 def mesh_problem(obj, source='BASE'):

@@ -71,24 +71,36 @@ class Job:
         return results.line(self.name, self.summary)
 
 
-def target_objects(context, settings, names=""):
-    """The mesh objects to refine: named ones, else every selected mesh (All Selected), else the active object."""
+def target_objects(context, names=""):
+    """The mesh objects to refine, chosen as Blender's own operators choose them: the selected mesh objects (in Edit
+    Mode those being edited), the active one first, whatever the type of the active object; the active mesh alone
+    when no mesh is selected. `names` (comma-separated, from scripts) names them instead."""
     if names:
         objects = []
         for name in (part.strip() for part in names.split(",")):
             obj = bpy.data.objects.get(name)
             if obj is None:
                 raise blender_io.InputError("no object named %r" % name)
+            if obj.type != 'MESH':
+                raise blender_io.InputError("%r is a %s, not a mesh" % (obj.name, obj.type.lower()))
             objects.append(obj)
-    elif settings["all_selected"]:
-        objects = [obj for obj in context.selected_objects if obj.type == 'MESH']
-    else:
-        objects = [context.active_object] if context.active_object is not None else []
+        return objects
+    in_mode = context.objects_in_mode if context.mode == 'EDIT_MESH' else context.selected_objects
+    objects = [obj for obj in in_mode if obj.type == 'MESH']
+    active = context.active_object
+    if active in objects:
+        objects.remove(active)
+        objects.insert(0, active)
+    elif not objects and active is not None and active.type == 'MESH':
+        objects = [active]
+    return objects
+
+
+def required_objects(context, names=""):
+    """target_objects, or InputError when there is none."""
+    objects = target_objects(context, names)
     if not objects:
         raise blender_io.InputError("no mesh object to refine: select one")
-    for obj in objects:
-        if obj.type != 'MESH':
-            raise blender_io.InputError("%r is a %s, not a mesh" % (obj.name, obj.type.lower()))
     return objects
 
 
@@ -177,9 +189,17 @@ class SEGREFINE_OT_refine(bpy.types.Operator):
     bl_options = {'REGISTER', 'UNDO'}
 
     objects: StringProperty(name="Objects", description="Comma-separated object names (default: the selection)",
-                            options={'SKIP_SAVE'})
+                            options={'HIDDEN', 'SKIP_SAVE'})
     synchronous: BoolProperty(name="Synchronous", description="Run without the modal progress (scripts)",
-                              default=False, options={'SKIP_SAVE'})
+                              default=False, options={'HIDDEN', 'SKIP_SAVE'})
+    # The redo panel's options: unset, they take the panel's values (scene.segrefine).
+    criterion: properties.operator_property("criterion")
+    balloon: properties.operator_property("balloon")
+    keep_segments: properties.operator_property("keep_segments")
+    max_steps: properties.operator_property("max_steps")
+    max_steps_automatic: properties.operator_property("max_steps_automatic")
+    gamma: properties.operator_property("gamma")
+    gamma_automatic: properties.operator_property("gamma_automatic")
 
     @classmethod
     def poll(cls, context):
@@ -189,17 +209,35 @@ class SEGREFINE_OT_refine(bpy.types.Operator):
         if modal_state["running"]:
             cls.poll_message_set("A refinement is already running (Esc cancels it)")
             return False
-        obj = context.active_object
-        if obj is None or obj.type != 'MESH':
-            if not any(o.type == 'MESH' for o in context.selected_objects):
-                cls.poll_message_set("Select a mesh object")
-                return False
+        if not target_objects(context):
+            cls.poll_message_set("Select a mesh object")
+            return False
         return True
 
-    def execute(self, context):
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        layout.prop(self, "criterion")
+        layout.prop(self, "balloon")
+        layout.prop(self, "keep_segments")
+        properties.draw_automatic(layout, self, "max_steps")
+        properties.draw_automatic(layout, self, "gamma")
+
+    def settings(self, context):
+        """The panel's settings with the redo panel's options that are set; the others show the panel's."""
         settings = properties.settings_dict(context.scene.segrefine)
+        for name in properties.REDO_OPTIONS:
+            if self.properties.is_property_set(name):
+                settings[name] = getattr(self, name)
+            else:
+                setattr(self, name, settings[name])
+        return settings
+
+    def execute(self, context):
+        settings = self.settings(context)
         try:
-            objects = target_objects(context, settings, self.objects)
+            objects = required_objects(context, self.objects)
             jobs = run_synchronously(context, objects, settings)
         except native.cancelled_exception():
             self.report({'WARNING'}, "segrefine: cancelled")
@@ -214,9 +252,9 @@ class SEGREFINE_OT_refine(bpy.types.Operator):
     def invoke(self, context, event):
         if bpy.app.background or self.synchronous:
             return self.execute(context)
-        settings = properties.settings_dict(context.scene.segrefine)
+        settings = self.settings(context)
         try:
-            objects = target_objects(context, settings, self.objects)
+            objects = required_objects(context, self.objects)
             self._jobs = prepare(objects, settings)
             native.require("refine")
         except _expected_errors() as error:

@@ -67,17 +67,17 @@ def _warnings(summary, keep_segments):
 
 
 def rows(summary):
-    """The results box: (label, text, icon) rows, short enough for the default sidebar width."""
-    out = [("Segments", "%d \u2192 %d" % (summary["segments_before"], summary["segments_after"]), 'NONE')]
+    """The results box: (text, icon) rows."""
+    out = [("Segments: %d \u2192 %d" % (summary["segments_before"], summary["segments_after"]), 'NONE')]
     for kind in TOPOLOGY_EVENTS:
         if summary[kind]:
-            out.append((kind.capitalize(), ", ".join(summary[kind]), 'ERROR' if kind == "vanished" else 'NONE'))
-    out.append(("Boundary", "%.4g \u2192 %.4g" % (summary["length_before"], summary["length_after"]), 'NONE'))
-    out.append(("Result", "Converged" if summary["converged"] else "Not converged",
-                'CHECKMARK' if summary["converged"] else 'ERROR'))
-    out.append(("Steps", str(summary["steps"]), 'NONE'))
-    out.append(("Time", "%.1f s" % summary["seconds"], 'NONE'))
-    out.append(("Mesh", summary["mesh"], 'NONE'))
+            out.append(("%s: %s" % (kind.capitalize(), ", ".join(summary[kind])),
+                        'ERROR' if kind == "vanished" else 'NONE'))
+    out.append(("Boundary: %.4g \u2192 %.4g" % (summary["length_before"], summary["length_after"]), 'NONE'))
+    out.append((summary["ended"], 'CHECKMARK' if summary["converged"] else 'ERROR'))
+    out.append(("Time: %.1f s" % summary["seconds"], 'NONE'))
+    out.append(("Mesh: " + summary["mesh"], 'NONE'))
+    out.append(("Lengths in world space", 'NONE'))
     return out
 
 

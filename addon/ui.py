@@ -1,8 +1,11 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""The View3D sidebar tab "segrefine"."""
+"""The View3D sidebar tab "segrefine": the main panel (what is refined, from what, towards what) and its sub-panels
+Auto-segment, Results, Flow and Display. Every label fits the sidebar's default width (tests/blender/ui_modal.py
+checks it)."""
+import blf
 import bpy
 
-from . import blender_io, native, operators, results
+from . import blender_io, native, operators, properties, results
 
 
 class SegrefinePanelMixin:
@@ -11,94 +14,125 @@ class SegrefinePanelMixin:
     bl_category = "segrefine"
 
 
+class SegrefineSubPanel(SegrefinePanelMixin):
+    bl_parent_id = "SEGREFINE_PT_main"
+    bl_options = {'DEFAULT_CLOSED'}
+
+
+def split_layout(layout):
+    layout.use_property_split = True
+    layout.use_property_decorate = False
+    return layout
+
+
+def wrapped_label(layout, context, text, icon='NONE', indent=0):
+    """`text` in as many lines as it needs to fit the region's width (Blender does not wrap labels); `indent`: the
+    enclosing boxes."""
+    style = context.preferences.ui_styles[0].widget_label
+    unit = 20 * context.preferences.system.ui_scale
+    if bpy.app.version < (4, 0, 0):
+        blf.size(0, style.points * context.preferences.system.ui_scale, 72)
+    else:
+        blf.size(0, style.points * context.preferences.system.ui_scale)
+    width = context.region.width - (2.8 + indent + (icon != 'NONE')) * unit  # tabs, margins, boxes, icon
+    lines = []
+    for word in text.split():
+        if lines and blf.dimensions(0, lines[-1] + " " + word)[0] <= width:
+            lines[-1] += " " + word
+        else:
+            lines.append(word)
+    column = layout.column(align=True)
+    for index, line in enumerate(lines):
+        column.label(text=line, icon=icon if index == 0 else 'BLANK1' if icon != 'NONE' else 'NONE')
+
+
+def objects_line(context):
+    """What Refine acts on, in a few words: the first object's name and how many more."""
+    objects = operators.target_objects(context)
+    if not objects:
+        return "No mesh selected"
+    return objects[0].name + (" + %d more" % (len(objects) - 1) if len(objects) > 1 else "")
+
+
 class SEGREFINE_PT_main(SegrefinePanelMixin, bpy.types.Panel):
     bl_label = "Segmentation Refinement"
 
     def draw(self, context):
-        layout = self.layout
-        layout.use_property_split = True
-        layout.use_property_decorate = False
+        layout = split_layout(self.layout)
         settings = context.scene.segrefine
         obj = context.active_object
         mesh = obj.data if obj is not None and obj.type == 'MESH' else None
+        if not native.is_available():
+            wrapped_label(layout, context, native.describe(), icon='ERROR')
 
-        column = layout.column(align=True)
-        column.prop(settings, "segmentation_source", text="Source")
+        split = layout.split(factor=0.4)
+        heading = split.row()
+        heading.alignment = 'RIGHT'
+        heading.label(text="Objects")
+        split.label(text=objects_line(context), icon='OBJECT_DATA')
+
+        column = layout.column()
+        column.prop(settings, "segmentation_source")
         source = settings.segmentation_source
         if source == 'ATTRIBUTE':
-            if mesh is not None:
-                column.prop_search(settings, "attribute_name", mesh, "attributes", text="Attribute")
-            else:
-                column.prop(settings, "attribute_name")
+            column.prop(settings, "attribute_name")
         elif source == 'VERTEX_GROUP':
             if obj is not None:
-                column.prop_search(settings, "vertex_group", obj, "vertex_groups", text="Group")
+                column.prop_search(settings, "vertex_group", obj, "vertex_groups")
             else:
                 column.prop(settings, "vertex_group")
         elif source == 'CURVE':
             column.prop(settings, "region_curve")
         elif source == 'FACE_SETS' and bpy.app.version < (3, 5, 0):
-            column.label(text="Face sets need Blender 3.5+", icon='ERROR')
-        layout.operator("segrefine.auto_segment", icon='MOD_EXPLODE')
+            column.label(text="Needs Blender 3.5+", icon='ERROR')
 
-        column = layout.column(align=True)
+        column = layout.column()
         column.prop(settings, "mesh_source")
-        if obj is not None and mesh is not None:
-            modifiers = blender_io.active_modifiers(obj)
-            if settings.mesh_source == 'EVALUATED' and modifiers:
-                column.label(text="Modifiers applied: " + ", ".join(modifiers), icon='MODIFIER')
-            elif settings.mesh_source == 'BASE' and modifiers:
-                column.label(text="Modifiers ignored: " + ", ".join(modifiers), icon='INFO')
-            last = blender_io.last_run_mesh(obj)
-            if last:
-                column.label(text="Last run: " + last, icon='CHECKMARK')
+        modifiers = blender_io.active_modifiers(obj) if mesh is not None else ()
+        if modifiers:
+            column.label(text=("Applies " if settings.mesh_source == 'EVALUATED' else "Ignores ")
+                         + ", ".join(modifiers), icon='MODIFIER')
 
-        column = layout.column(align=True)
+        column = layout.column()
         column.prop(settings, "criterion")
         column.prop(settings, "colour_source")
         if settings.colour_source == 'ATTRIBUTE':
-            if mesh is not None:
-                column.prop_search(settings, "colour_attribute", mesh, "color_attributes", text="Attribute")
-            else:
-                column.prop(settings, "colour_attribute")
+            column.prop(settings, "colour_attribute")
         elif settings.colour_source == 'IMAGE':
             column.template_ID(settings, "image", open="image.open")
 
-        layout.prop(settings, "all_selected")
-        row = layout.row()
-        row.use_property_split = False
-        row.scale_y = 1.4
+        layout.use_property_split = False
         if operators.modal_state["running"]:
-            row.label(text="Refining %s: %d%%  (Esc cancels)" % (operators.modal_state["object"],
-                                                              100 * operators.modal_state["fraction"]))
-            if hasattr(layout, "progress"):  # Blender 4.0+
-                layout.progress(factor=operators.modal_state["fraction"], type='BAR')
-        else:
-            row.operator("segrefine.refine", icon='PLAY')
-            layout.operator("segrefine.select_problems", icon='VIEWZOOM')
-            row = layout.row(align=True)
-            row.operator("segrefine.cut", text="Cut into Objects", icon='MOD_EXPLODE').mode = 'OBJECTS'
-            row.operator("segrefine.cut", text="Cut Mesh", icon='MOD_BOOLEAN').mode = 'MESH'
+            column = layout.column(align=True)
+            column.label(text="%s: %d%%" % (operators.modal_state["object"], 100 * operators.modal_state["fraction"]),
+                         icon='TIME')
+            if hasattr(column, "progress"):  # Blender 4.0+
+                column.progress(factor=operators.modal_state["fraction"], type='BAR')
+            column.label(text="Esc cancels", icon='CANCEL')
+            return
+        row = layout.row()
+        row.scale_y = 1.4
+        row.operator("segrefine.refine", icon='PLAY')
+        column = layout.column(align=True)
+        column.operator("segrefine.cut", text="Cut into Objects", icon='MOD_EXPLODE').mode = 'OBJECTS'
+        column.operator("segrefine.cut", text="Cut Mesh", icon='MOD_BOOLEAN').mode = 'MESH'
+        layout.operator("segrefine.select_problems", icon='VIEWZOOM')
 
 
-class SEGREFINE_PT_parameters(SegrefinePanelMixin, bpy.types.Panel):
-    bl_label = "Parameters"
-    bl_parent_id = "SEGREFINE_PT_main"
-    bl_options = {'DEFAULT_CLOSED'}
+class SEGREFINE_PT_auto_segment(SegrefineSubPanel, bpy.types.Panel):
+    bl_label = "Auto-segment"
 
     def draw(self, context):
-        layout = self.layout
-        layout.use_property_split = True
+        layout = split_layout(self.layout)
         settings = context.scene.segrefine
-        for name in ("scheme", "band_rings", "reinit_interval", "max_steps", "gamma", "balloon", "keep_segments",
-                     "curve_thickness", "live_preview", "auto_segments", "auto_smoothing"):
-            layout.prop(settings, name)
-        layout.label(text=native.describe())
+        layout.prop(settings, "auto_segments")
+        layout.prop(settings, "auto_smoothing")
+        layout.operator("segrefine.auto_segment", icon='MOD_EXPLODE')
 
 
-class SEGREFINE_PT_results(SegrefinePanelMixin, bpy.types.Panel):
+class SEGREFINE_PT_results(SegrefineSubPanel, bpy.types.Panel):
     bl_label = "Results"
-    bl_parent_id = "SEGREFINE_PT_main"
+    bl_options = set()
 
     @classmethod
     def poll(cls, context):
@@ -107,14 +141,37 @@ class SEGREFINE_PT_results(SegrefinePanelMixin, bpy.types.Panel):
     def draw(self, context):
         summary = blender_io.last_results(context.active_object)
         box = self.layout.box()
-        for label, text, icon in results.rows(summary):
-            row = box.split(factor=0.4)
-            row.label(text=label)
-            row.label(text=text, icon=icon)
+        for text, icon in results.rows(summary):
+            wrapped_label(box, context, text, icon, indent=1)
         for warning in summary["warnings"]:
-            box.label(text=warning, icon='ERROR')
+            wrapped_label(box, context, warning, 'ERROR', indent=1)
 
 
-classes = (SEGREFINE_PT_main, SEGREFINE_PT_results, SEGREFINE_PT_parameters)
+class SEGREFINE_PT_flow(SegrefineSubPanel, bpy.types.Panel):
+    bl_label = "Flow"
+
+    def draw(self, context):
+        layout = split_layout(self.layout)
+        settings = context.scene.segrefine
+        for name in ("scheme", "band_rings", "reinit_interval"):
+            layout.prop(settings, name)
+        properties.draw_automatic(layout, settings, "max_steps")
+        properties.draw_automatic(layout, settings, "gamma")
+        layout.prop(settings, "balloon")
+        layout.column(heading="Segments").prop(settings, "keep_segments", text="Keep All")
+        if native.is_available():
+            layout.label(text=native.describe())
+
+
+class SEGREFINE_PT_display(SegrefineSubPanel, bpy.types.Panel):
+    bl_label = "Display"
+
+    def draw(self, context):
+        for name in ("live_preview", "curve_thickness"):
+            split_layout(self.layout).prop(context.scene.segrefine, name)
+
+
+classes = (SEGREFINE_PT_main, SEGREFINE_PT_auto_segment, SEGREFINE_PT_results, SEGREFINE_PT_flow,
+           SEGREFINE_PT_display)
 
 register, unregister = bpy.utils.register_classes_factory(classes)

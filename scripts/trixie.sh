@@ -16,6 +16,7 @@ test_regex=${SEGREFINE_TRIXIE_TESTS:-blender}
 packages=(
   blender g++ cmake ninja-build pybind11-dev libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev
   python3-numpy python3-scipy python3-pytest libgtest-dev libgmock-dev xvfb xauth ca-certificates
+  libcli11-dev nlohmann-json3-dev
 )
 start=$(date +%s)
 log() { echo "trixie.sh [$(($(date +%s) - start)) s]: $*"; }

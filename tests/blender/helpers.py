@@ -9,7 +9,11 @@ import numpy as np
 
 
 def link(obj):
+    """Link `obj` to the scene, selected and active, the rest deselected (as Blender's Add menu leaves it)."""
     bpy.context.scene.collection.objects.link(obj)
+    for other in bpy.context.view_layer.objects:
+        if other is not None:  # objects just removed from bpy.data stay listed as None until the layer updates
+            other.select_set(False)
     bpy.context.view_layer.objects.active = obj
     obj.select_set(True)
     return obj

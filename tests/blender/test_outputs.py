@@ -94,6 +94,8 @@ def test_second_run_replaces_first(addon, fake, grid):
 
 def test_nothing_else_changes(addon, fake, grid):
     other = grid_object("Other", segments=2)
+    other.select_set(False)
+    grid.select_set(True)
     bpy.context.view_layer.objects.active = grid
     grid.vertex_groups.new(name="mine")
     grid.vertex_groups.active_index = 0
@@ -155,7 +157,6 @@ def test_every_selected_object_gets_its_own_outputs(addon, fake, grid):
     set_face_int_attribute(second, "parts", (polygon_centres(second)[:, 1] > 0).astype(np.int32))
     grid.select_set(True)
     second.select_set(True)
-    bpy.context.scene.segrefine.all_selected = True
     assert bpy.ops.segrefine.refine() == {'FINISHED'}
     for obj, groups in ((grid, 3), (second, 2)):
         curves, vertex_groups, attribute = outputs_of(addon, obj)

@@ -31,8 +31,8 @@ def test_results_name_the_vanished_segment(addon, painted, capfd):
     assert 0 < summary["length_after"] < summary["length_before"]
     assert summary["seconds"] > 0 and summary["mesh"] == "evaluated mesh (no modifiers)"
     assert summary["warnings"] == ["segment Button vanished (turn on Keep Segments to keep every segment)"]
-    rows = {label: text for label, text, _ in addon.results.rows(summary)}
-    assert rows["Segments"] == "3 \u2192 2" and rows["Vanished"] == "Button" and rows["Result"] == "Converged"
+    rows = [text for text, _ in addon.results.rows(summary)]
+    assert rows[:2] == ["Segments: 3 \u2192 2", "Vanished: Button"] and rows[3].startswith("Converged in")
     out = capfd.readouterr()
     assert "segment Button vanished" in out.out + out.err
 
@@ -52,3 +52,9 @@ def test_a_second_run_replaces_the_results(addon, painted):
     assert bpy.ops.segrefine.refine() == {'FINISHED'}
     summary = addon.blender_io.last_results(painted)
     assert summary["vanished"] == [] and summary["segments_after"] == 3 and summary["warnings"] == []
+
+
+def test_the_redo_options_override_the_panel_for_one_run(addon, painted):
+    assert bpy.ops.segrefine.refine(keep_segments=True) == {'FINISHED'}
+    assert addon.blender_io.last_results(painted)["vanished"] == []
+    assert not bpy.context.scene.segrefine.keep_segments

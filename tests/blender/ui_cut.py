@@ -9,31 +9,17 @@ staged add-on (build/addon).
 """
 import os
 import sys
-import traceback
 
 import bpy
 import numpy as np
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.environ.get("SEGREFINE_ADDON_PATH", os.path.join(HERE, "..", "..", "build", "addon")))
-sys.path.insert(0, HERE)
-import segrefine  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from helpers import polygon_centres, set_face_int_attribute, snapshot, sphere_object  # noqa: E402
-
-
-def log(message):
-    print("ui_cut: " + message, flush=True)
-
-
-def fail(message):
-    log("FAILED: " + message)
-    os._exit(1)
+from ui_runner import fail, log, run, view3d  # noqa: E402
 
 
 def steps():
-    window = bpy.context.window_manager.windows[0]
-    area = next(area for area in window.screen.areas if area.type == 'VIEW_3D')
-    region = next(region for region in area.regions if region.type == 'WINDOW')
+    window, area, region = view3d()
     override = {"window": window, "area": area, "region": region}
     for obj in list(bpy.data.objects):
         bpy.data.objects.remove(obj)
@@ -66,27 +52,6 @@ def steps():
         fail("ed.undo did not restore the scene before the cut: %s" % sorted(
             key for key in set(before) | set(after) if before.get(key) != after.get(key)))
     log("ed.undo removed the new objects")
-    log("OK")
-    os._exit(0)
 
 
-def start():
-    try:
-        segrefine.register()
-        runner = steps()
-
-        def tick():
-            try:
-                return next(runner)
-            except StopIteration:
-                return None
-            except Exception:
-                traceback.print_exc()
-                fail("exception in the test")
-        bpy.app.timers.register(tick, first_interval=1.0)
-    except Exception:
-        traceback.print_exc()
-        fail("set-up failed")
-
-
-start()
+run(steps)

@@ -12,39 +12,19 @@ one. Env SEGREFINE_ADDON_PATH: the staged add-on (build/addon).
 import os
 import sys
 import time
-import traceback
 
 import bmesh
 import bpy
 import numpy as np
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.environ.get("SEGREFINE_ADDON_PATH", os.path.join(HERE, "..", "..", "build", "addon")))
-sys.path.insert(0, HERE)
-import segrefine  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import layout_check  # noqa: E402
 from helpers import snapshot  # noqa: E402
+from ui_runner import fail, log, run, segrefine, view3d  # noqa: E402
 
 arguments = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
 screenshot_path = arguments[arguments.index("--screenshot") + 1] if "--screenshot" in arguments else None
 TIMEOUT = 120.0
-
-
-def log(message):
-    print("ui_modal: " + message, flush=True)
-
-
-def fail(message):
-    log("FAILED: " + message)
-    os._exit(1)
-
-
-def view3d():
-    window = bpy.context.window_manager.windows[0]
-    for area in window.screen.areas:
-        if area.type == 'VIEW_3D':
-            region = next(region for region in area.regions if region.type == 'WINDOW')
-            return window, area, region
-    fail("no 3D viewport")
 
 
 def make_object(name, subdivisions):
@@ -58,8 +38,9 @@ def make_object(name, subdivisions):
     centres = np.empty(len(mesh.polygons) * 3, np.float32)
     mesh.polygons.foreach_get("center", centres)
     centres = centres.reshape(-1, 3)
-    # Two segments split along a wavy line: something for the flow to straighten.
+    # Two segments split along a wavy line: something for the flow to straighten; a small disc that vanishes.
     labels = (centres[:, 2] > 0.3 * np.sin(5 * np.arctan2(centres[:, 1], centres[:, 0]))).astype(np.int32)
+    labels[np.linalg.norm(centres - [1, 0, 0], axis=1) < 0.3] = 2
     attribute = mesh.attributes.new("parts", 'INT', 'FACE')
     attribute.data.foreach_set("value", labels)
     return obj
@@ -123,6 +104,7 @@ def steps():
     log("progress advanced %s, preview updated %d times, drawn %d times, %d points"
         % ([round(f, 3) for f in sorted(set(fractions))[:5]], updates[-1], operators.modal_state["draws"],
            operators.modal_state["preview_points"]))
+    check_layout(window, area, [segrefine.ui.SEGREFINE_PT_main])
     window.event_simulate(type='ESC', value='PRESS')
     window.event_simulate(type='ESC', value='RELEASE')
     start = time.monotonic()
@@ -137,13 +119,13 @@ def steps():
     operators.Job.run = original_run
 
     # 2. A short run finishes, creates outputs, and ed.undo removes them.
-    settings.max_steps = 200
+    settings.max_steps = -1
     make_active(small)
     with bpy.context.temp_override(window=window, area=area, region=region):
         bpy.ops.ed.undo_push(message="segrefine select small")
     before = snapshot()
     with bpy.context.temp_override(window=window, area=area, region=region):
-        bpy.ops.segrefine.refine('INVOKE_DEFAULT')
+        bpy.ops.segrefine.refine('INVOKE_DEFAULT', True)  # registered for the redo panel, as a click is
     start = time.monotonic()
     while operators.modal_state["running"] and time.monotonic() - start < TIMEOUT:
         yield 0.2
@@ -153,19 +135,75 @@ def steps():
         fail("the finished run made no vertex groups")
     log("finished run in %.2f s: %d splines" % (time.monotonic() - start,
                                                len(bpy.data.objects["Small_segrefine"].data.splines)))
+    summary = segrefine.blender_io.last_results(small)
+    if summary is None or summary["vanished"] != ["2"] or summary["segments_before"] != 3:
+        fail("the results do not name the vanished segment 2: %s" % summary)
     yield 0.3
+    check_layout(window, area, segrefine.ui.classes)
+    log("results: %s" % "; ".join(text for text, _ in segrefine.results.rows(summary)))
+
     with bpy.context.temp_override(window=window, area=area, region=region):
         bpy.ops.ed.undo()
     yield 0.3
-    if snapshot() != before:
-        fail("ed.undo did not restore the scene before the run")
+    after = snapshot()
+    if after != before:
+        fail("ed.undo did not restore the scene before the run: %s" % sorted(
+            (key, before.get(key), after.get(key)) for key in set(before) | set(after)
+            if before.get(key) != after.get(key)))
     log("ed.undo restored the scene")
 
-    # 3. The panel, for the README.
+    # 3. The redo panel offers the artist's options; changing one there runs again with it.
+    with bpy.context.temp_override(window=window, area=area, region=region):
+        bpy.ops.segrefine.refine('INVOKE_DEFAULT', True)
+    start = time.monotonic()
+    while operators.modal_state["running"] and time.monotonic() - start < TIMEOUT:
+        yield 0.2
+    operator = bpy.context.window_manager.operators[-1]
+    if operator.bl_idname != "SEGREFINE_OT_refine":
+        fail("the finished run is not the last operator (no redo panel): %s" % operator.bl_idname)
+    shown = [name for name in operator.properties.bl_rna.properties.keys()
+             if name != "rna_type" and not operator.properties.bl_rna.properties[name].is_hidden]
+    if {"objects", "synchronous"} & set(shown) or not {"criterion", "balloon", "keep_segments"} <= set(shown):
+        fail("the redo panel shows %s" % shown)
+    operator.properties.keep_segments = True
+    with bpy.context.temp_override(window=window, area=area, region=region):
+        bpy.ops.ed.undo_redo()
+    yield 0.3
+    summary = segrefine.blender_io.last_results(bpy.data.objects["Small"])
+    if summary is None or summary["vanished"] or len(bpy.data.objects) != 3:
+        fail("redo with Keep Segments kept no segment: %s" % summary)
+    log("redo with Keep Segments: segments %d -> %d" % (summary["segments_before"], summary["segments_after"]))
+
+    # 4. The panel, for the README.
     if screenshot_path:
         yield from panel_screenshot(window, area)
-    log("OK")
-    os._exit(0)
+
+
+def check_layout(window, area, panels):
+    """No text of `panels` is cut off at the sidebar's width, for every segmentation and colour source."""
+    sidebar = next(region for region in area.regions if region.type == 'UI')
+    settings = bpy.context.scene.segrefine
+    kept = settings.segmentation_source, settings.colour_source
+    with bpy.context.temp_override(window=window, area=area, region=sidebar):
+        context = bpy.context
+        if bpy.app.version[:2] == (3, 4):
+            wrong = layout_check.disagreements(context, sidebar.width)
+            if wrong:
+                fail("the layout check disagrees with what Blender 3.4 shows for %s" % wrong)
+        cut = set()
+        for source in ('FACE_MAPS', 'ATTRIBUTE', 'MATERIAL', 'FACE_SETS', 'SELECTION', 'VERTEX_GROUP',
+                       'COLOUR_REGIONS', 'CURVE'):
+            for colours in ('NONE', 'ATTRIBUTE', 'IMAGE'):
+                settings.segmentation_source, settings.colour_source = source, colours
+                for panel in panels:
+                    if not hasattr(panel, "poll") or panel.poll(context):
+                        cut |= {(panel.__name__,) + item[:1] + tuple(round(x) for x in item[1:3]) + item[3:]
+                                for item in layout_check.truncated(panel, context, sidebar.width)}
+        settings.segmentation_source, settings.colour_source = kept
+    if cut:
+        fail("cut off at the sidebar's width of %d px: %s" % (sidebar.width, sorted(cut)))
+    log("no text of %d panels is cut off at the sidebar's width of %d px"
+        % (len(panels), sidebar.width))
 
 
 def panel_screenshot(window, area):
@@ -207,30 +245,14 @@ def panel_screenshot(window, area):
     log("saved the sidebar panel (%d x %d) to %s" % (crop.shape[1], crop.shape[0], path))
 
 
-def start():
-    try:
-        segrefine.register()
-        if os.environ.get("SEGREFINE_UI_FAKE"):
-            import fake_native
-            original = fake_native.refine
-            fake_native.refine = lambda *a, **k: original(*a, **dict(k, delay=0.4))
-            segrefine.native.set_module(fake_native)
-        log("Blender %s, Python %s, core: %s" % (bpy.app.version_string, sys.version.split()[0],
-                                                 segrefine.native.describe()))
-        runner = steps()
-
-        def tick():
-            try:
-                return next(runner)
-            except StopIteration:
-                return None
-            except Exception:
-                traceback.print_exc()
-                fail("exception in the test")
-        bpy.app.timers.register(tick, first_interval=1.0)
-    except Exception:
-        traceback.print_exc()
-        fail("set-up failed")
+def setup():
+    if os.environ.get("SEGREFINE_UI_FAKE"):
+        import fake_native
+        original = fake_native.refine
+        fake_native.refine = lambda *a, **k: original(*a, **dict(k, delay=0.4))
+        segrefine.native.set_module(fake_native)
+    log("Blender %s, Python %s, core: %s" % (bpy.app.version_string, sys.version.split()[0],
+                                             segrefine.native.describe()))
 
 
-start()
+run(steps, setup)
