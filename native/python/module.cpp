@@ -6,6 +6,7 @@ namespace py = pybind11;
 namespace segrefine::python {
 void bind_operators(py::module_& m);
 void bind_io(py::module_& m);
+void bind_options(py::module_& m);
 void bind_refine(py::module_& m);
 void bind_cut(py::module_& m);
 }
@@ -16,6 +17,7 @@ PYBIND11_MODULE(_segrefine, m) {
   m.attr("python_version") = PY_VERSION;
   segrefine::python::bind_operators(m);
   segrefine::python::bind_io(m);
+  segrefine::python::bind_options(m);
   segrefine::python::bind_refine(m);
   segrefine::python::bind_cut(m);
 }

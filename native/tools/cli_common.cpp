@@ -6,19 +6,64 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
-#include <sstream>
+#include <memory>
 #include <stdexcept>
+
+#include <CLI/CLI.hpp>
 
 namespace segrefine::cli {
 namespace {
 
-const OptionSpec* find_spec(const std::vector<OptionSpec>& specs, const std::string& name) {
-  for (const auto& spec : specs)
-    if (spec.name == name) return &spec;
-  return nullptr;
-}
-
 bool looks_like_option(const std::string& arg) { return arg.size() > 1 && arg[0] == '-' && !std::isdigit(arg[1]); }
+
+// "usage: segrefine refine MESH [--labels IN.seg] ...", then the description: CLI11 lays out the options.
+class HelpFormatter : public CLI::Formatter {
+ public:
+  explicit HelpFormatter(const CommandSpec& command) : command_(command) { column_width(26); }
+  std::string make_description(const CLI::App*) const override { return ""; }
+  std::string make_positionals(const CLI::App*) const override { return ""; }  // named in the usage line
+  std::string make_usage(const CLI::App*, std::string) const override {
+    std::string out = "usage: segrefine " + command_.name;
+    for (const auto& name : command_.positional_names) out += " " + name;
+    for (const auto& spec : command_.options) {
+      out += " " + std::string(spec.required ? "" : "[") + spec.name;
+      if (spec.value_count != 0) out += " " + spec.value_name + (spec.value_count < 0 ? " [...]" : "");
+      out += spec.required ? "" : "]";
+    }
+    return out + "\n\n" + command_.description + "\n";
+  }
+
+ private:
+  const CommandSpec& command_;
+};
+
+// The values each occurrence of an option received, in order: CLI11 calls back once per occurrence.
+using Occurrences = std::map<std::string, std::vector<std::vector<std::string>>>;
+
+// Every option takes from zero values up, so that CLI11 never consumes a following option as a value nor stops on
+// a missing one: the checks below say what is wrong in this tool's words.
+std::unique_ptr<CLI::App> make_app(const CommandSpec& command, Occurrences& seen) {
+  auto app = std::make_unique<CLI::App>(command.description, "segrefine " + command.name);
+  app->formatter(std::make_shared<HelpFormatter>(command));
+  app->set_help_flag("-h,--help", "this text");
+  app->allow_extras();  // unknown options and extra arguments: remaining(), refused below
+  const auto record = [&seen](const std::string& name) {
+    return [&seen, name](const CLI::results_t& values) {
+      seen[name].push_back(values);
+      return true;
+    };
+  };
+  for (const auto& name : command.positional_names) app->add_option(name, record(name))->expected(1)->type_name("");
+  for (const auto& spec : command.options) {
+    CLI::Option* option = app->add_option(spec.name, record(spec.name), spec.help)->trigger_on_parse();
+    if (spec.value_count == 0)
+      option->expected(0)->type_name("");
+    else
+      option->expected(0, spec.value_count < 0 ? -1 : 1)->allow_extra_args(spec.value_count < 0)->type_name(
+          spec.value_name);
+  }
+  return app;
+}
 
 }  // namespace
 
@@ -28,67 +73,48 @@ std::string ParsedArgs::value(const std::string& name, const std::string& fallba
 }
 
 ParsedArgs parse_args(int argc, char** argv, const CommandSpec& command) {
-  const auto& positional_names = command.positional_names;
-  const auto& specs = command.options;
+  Occurrences seen;
+  const auto app = make_app(command, seen);
   ParsedArgs parsed;
-  for (int i = 1; i < argc; ++i) {
-    std::string arg = argv[i];
-    if (arg == "--help" || arg == "-h") {
-      parsed.help = true;
-      return parsed;
-    }
-    if (!looks_like_option(arg)) {
-      parsed.positional.push_back(arg);
-      continue;
-    }
-    std::string inline_value;
-    const bool has_inline = arg.rfind("--", 0) == 0 && arg.find('=') != std::string::npos;
-    if (has_inline) inline_value = arg.substr(arg.find('=') + 1), arg = arg.substr(0, arg.find('='));
-    const OptionSpec* spec = find_spec(specs, arg);
-    if (!spec) throw std::invalid_argument("unknown option " + arg + " (see --help)");
-    if (parsed.has(arg)) throw std::invalid_argument(arg + " given twice");
-    auto& values = parsed.options[arg];
-    if (spec->value_count == 0) {
-      if (has_inline) throw std::invalid_argument(arg + " takes no value");
-      continue;
-    }
-    if (has_inline) {
-      values.push_back(inline_value);
-    } else {
-      while (i + 1 < argc && !looks_like_option(argv[i + 1])) {
-        values.push_back(argv[++i]);
-        if (spec->value_count == 1) break;
-      }
-    }
-    if (values.empty()) throw std::invalid_argument(arg + " needs a value (" + spec->value_name + ")");
+  try {
+    app->parse(argc, argv);
+  } catch (const CLI::CallForHelp&) {
+    parsed.help = true;
+    return parsed;
+  } catch (const CLI::ParseError& e) {
+    throw std::invalid_argument(e.what());
   }
-  for (std::size_t k = positional_names.size(); k < parsed.positional.size(); ++k)
-    throw std::invalid_argument("unexpected argument '" + parsed.positional[k] + "' (see --help)");
-  if (parsed.positional.size() < positional_names.size())
-    throw std::invalid_argument("missing " + positional_names[parsed.positional.size()] + " (see --help)");
-  for (const auto& spec : specs)
+  const std::vector<std::string> extra = app->remaining();
+  for (const std::string& arg : extra)
+    if (looks_like_option(arg)) throw std::invalid_argument("unknown option " + arg.substr(0, arg.find('=')) + " (see --help)");
+  for (const auto& spec : command.options) {
+    const auto it = seen.find(spec.name);
+    if (it == seen.end()) continue;
+    if (it->second.size() > 1) throw std::invalid_argument(spec.name + " given twice");
+    std::vector<std::string> values = it->second.front();
+    if (spec.value_count == 0) {
+      // CLI11 records a bare flag as "true" and --flag=x as "x".
+      if (values != std::vector<std::string>{"true"}) throw std::invalid_argument(spec.name + " takes no value");
+      values.clear();
+    } else if (values.empty() || values == std::vector<std::string>{""}) {
+      throw std::invalid_argument(spec.name + " needs a value (" + spec.value_name + ")");
+    }
+    parsed.options[spec.name] = values;
+  }
+  if (!extra.empty()) throw std::invalid_argument("unexpected argument '" + extra.front() + "' (see --help)");
+  for (const auto& name : command.positional_names) {
+    if (!seen.count(name)) throw std::invalid_argument("missing " + name + " (see --help)");
+    parsed.positional.push_back(seen.at(name).front().front());
+  }
+  for (const auto& spec : command.options)
     if (spec.required && !parsed.has(spec.name))
       throw std::invalid_argument("missing " + spec.name + " " + spec.value_name + " (see --help)");
   return parsed;
 }
 
 int print_help(const CommandSpec& command) {
-  std::ostringstream out;
-  out << "usage: segrefine " << command.name;
-  for (const auto& name : command.positional_names) out << ' ' << name;
-  for (const auto& spec : command.options) {
-    out << ' ' << (spec.required ? "" : "[") << spec.name;
-    if (spec.value_count != 0) out << ' ' << spec.value_name << (spec.value_count < 0 ? " [...]" : "");
-    out << (spec.required ? "" : "]");
-  }
-  out << "\n\n" << command.description << "\n\noptions:\n";
-  for (const auto& spec : command.options) {
-    std::string left = spec.name + (spec.value_count != 0 ? " " + spec.value_name : "");
-    if (left.size() < 22) left.resize(22, ' ');
-    out << "  " << left << ' ' << spec.help << '\n';
-  }
-  out << "  --help                 this text\n";
-  std::fputs(out.str().c_str(), stdout);
+  Occurrences unused;
+  std::fputs(make_app(command, unused)->help().c_str(), stdout);
   return 0;
 }
 
@@ -118,92 +144,5 @@ std::string one_line(const std::string& message) {
   while (!out.empty() && out.back() == ' ') out.pop_back();
   return out;
 }
-
-JsonWriter& JsonWriter::key(const std::string& name) {
-  before_value();
-  write_string(name);
-  out_ << ": ";
-  after_key_ = true;
-  return *this;
-}
-
-JsonWriter& JsonWriter::value(double x) {
-  if (!std::isfinite(x)) return null();
-  before_value();
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.10g", x);
-  out_ << buffer;
-  return *this;
-}
-
-JsonWriter& JsonWriter::value(long long x) {
-  before_value();
-  out_ << x;
-  return *this;
-}
-
-JsonWriter& JsonWriter::value(bool x) {
-  before_value();
-  out_ << (x ? "true" : "false");
-  return *this;
-}
-
-JsonWriter& JsonWriter::value(const std::string& s) {
-  before_value();
-  write_string(s);
-  return *this;
-}
-
-void JsonWriter::write_string(const std::string& s) {
-  out_ << '"';
-  for (unsigned char c : s) {
-    if (c == '"' || c == '\\') {
-      out_ << '\\' << c;
-    } else if (c < 0x20) {
-      char buffer[8];
-      std::snprintf(buffer, sizeof buffer, "\\u%04x", c);
-      out_ << buffer;
-    } else {
-      out_ << c;
-    }
-  }
-  out_ << '"';
-}
-
-JsonWriter& JsonWriter::null() {
-  before_value();
-  out_ << "null";
-  return *this;
-}
-
-JsonWriter& JsonWriter::open(char bracket) {
-  before_value();
-  out_ << bracket;
-  has_items_.push_back(false);
-  return *this;
-}
-
-JsonWriter& JsonWriter::close(char bracket) {
-  const bool had_items = has_items_.back();
-  has_items_.pop_back();
-  if (had_items) newline();
-  out_ << bracket;
-  if (has_items_.empty()) out_ << '\n';
-  return *this;
-}
-
-// Writes the separator a new item needs: nothing after a key, else a comma (unless first) and a fresh line.
-void JsonWriter::before_value() {
-  if (after_key_) {
-    after_key_ = false;
-    return;
-  }
-  if (has_items_.empty()) return;
-  if (has_items_.back()) out_ << ',';
-  has_items_.back() = true;
-  newline();
-}
-
-void JsonWriter::newline() { out_ << '\n' << std::string(2 * has_items_.size(), ' '); }
 
 }  // namespace segrefine::cli

@@ -1,8 +1,7 @@
-// Shared pieces of the command-line tools: option parsing and a minimal JSON writer (no library dependency).
+// Shared pieces of the command-line tools: option parsing and messages.
 #pragma once
 
 #include <map>
-#include <ostream>
 #include <string>
 #include <vector>
 
@@ -37,12 +36,12 @@ struct ParsedArgs {
   std::string value(const std::string& name, const std::string& fallback = "") const;
 };
 
-// Parses argv[1..argc) (argv[0] is the command name). Throws std::invalid_argument ("unknown option --x",
-// "--out needs a value", "missing MESH", ...) on misuse; nothing is checked once --help is seen.
+// Parses argv[1..argc) (argv[0] is the command name) with CLI11. Throws std::invalid_argument ("unknown option --x",
+// "--out needs a value", "missing MESH", ...) on misuse; nothing is checked when --help is given.
 ParsedArgs parse_args(int argc, char** argv, const CommandSpec& command);
 
-// Prints the --help text ("usage: segrefine <command> ...", the description, one line per option) to stdout and
-// returns exit code 0.
+// Prints the --help text ("usage: segrefine <command> ...", the description, CLI11's list of the options) to stdout
+// and returns exit code 0.
 int print_help(const CommandSpec& command);
 
 // Whole-string number parsing; errors name the option: "--segments: 'x' is not an integer".
@@ -51,36 +50,5 @@ double parse_double(const std::string& option, const std::string& text);
 
 // Collapses a message to one line (stderr reasons must stay one line).
 std::string one_line(const std::string& message);
-
-// Streaming JSON with two-space indentation. Non-finite numbers are written as null (JSON has no NaN).
-// Usage: w.begin_object().key("steps").value(12).end_object();
-class JsonWriter {
- public:
-  explicit JsonWriter(std::ostream& out) : out_(out) {}
-
-  JsonWriter& begin_object() { return open('{'); }
-  JsonWriter& end_object() { return close('}'); }
-  JsonWriter& begin_array() { return open('['); }
-  JsonWriter& end_array() { return close(']'); }
-  JsonWriter& key(const std::string& name);
-  JsonWriter& value(double x);
-  JsonWriter& value(long long x);
-  JsonWriter& value(int x) { return value(static_cast<long long>(x)); }
-  JsonWriter& value(bool x);
-  JsonWriter& value(const std::string& s);
-  JsonWriter& value(const char* s) { return value(std::string(s)); }
-  JsonWriter& null();
-
- private:
-  JsonWriter& open(char bracket);
-  JsonWriter& close(char bracket);
-  void before_value();
-  void write_string(const std::string& s);
-  void newline();
-
-  std::ostream& out_;
-  std::vector<bool> has_items_;  // per open container: something was written in it
-  bool after_key_ = false;
-};
 
 }  // namespace segrefine::cli

@@ -10,6 +10,7 @@
 #include "refine_options.h"
 #include "segrefine/cut.h"
 #include "segrefine/mesh_io.h"
+#include "segrefine/options_schema.h"
 
 namespace segrefine::cli {
 namespace {
@@ -60,6 +61,7 @@ int run_cut(int argc, char** argv) {
 
   CutResult cut;
   try {
+    validate(options);
     const RefineResult refined = refine(V, F, labels, options);
     cut = cut_mesh(V, F, refined.curves.curves, refined.vertex_labels, cut_options);
   } catch (const std::invalid_argument& e) {

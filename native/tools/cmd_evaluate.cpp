@@ -3,6 +3,8 @@
 #include <limits>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "cli_common.h"
 #include "commands.h"
 #include "segrefine/mesh_io.h"
@@ -31,15 +33,13 @@ int run_evaluate(int argc, char** argv) {
   for (const std::string& truth_path : args.options.at("--truth"))
     scores.push_back(evaluate_segmentation(V, F, labels, read_labels(truth_path, F.rows())));
 
-  JsonWriter json(std::cout);
-  json.begin_object().key("mesh").value(mesh_path).key("faces").value(static_cast<long long>(F.rows()));
-  json.key("labels").value(labels_path).key("references").begin_array();
+  nlohmann::ordered_json references = nlohmann::ordered_json::array();
   for (std::size_t r = 0; r < scores.size(); ++r) {
-    json.begin_object().key("truth").value(args.options.at("--truth")[r]);
-    for (const auto& [name, value] : named_scores(scores[r])) json.key(name).value(value);
-    json.key("CD_defined").value(scores[r].cd_defined).end_object();
+    nlohmann::ordered_json entry = {{"truth", args.options.at("--truth")[r]}};
+    for (const auto& [name, value] : named_scores(scores[r])) entry[name] = value;
+    entry["CD_defined"] = scores[r].cd_defined;
+    references.push_back(entry);
   }
-  json.end_array();
 
   // The mean over references; CD only over the references where it is defined (NaN -> null when none).
   std::vector<std::pair<std::string, double>> mean = named_scores(SegmentationScores{});
@@ -49,11 +49,16 @@ int run_evaluate(int argc, char** argv) {
     for (std::size_t k = 0; k < named.size(); ++k)
       if (named[k].first != "CD" || s.cd_defined) mean[k].second += named[k].second, ++counted[k];
   }
-  json.key("mean").begin_object();
+  nlohmann::ordered_json means;
   for (std::size_t k = 0; k < mean.size(); ++k)
-    json.key(mean[k].first).value(counted[k] ? mean[k].second / counted[k] : std::numeric_limits<double>::quiet_NaN());
-  json.key("CD_references").value(counted[0]).end_object();
-  json.end_object();
+    means[mean[k].first] = counted[k] ? mean[k].second / counted[k] : std::numeric_limits<double>::quiet_NaN();
+  means["CD_references"] = counted[0];
+  const nlohmann::ordered_json out = {{"mesh", mesh_path},
+                                      {"faces", F.rows()},
+                                      {"labels", labels_path},
+                                      {"references", references},
+                                      {"mean", means}};
+  std::cout << out.dump(2) << "\n";
   return 0;
 }
 

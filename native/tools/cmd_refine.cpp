@@ -7,7 +7,9 @@
 #include "commands.h"
 #include "refine_options.h"
 #include "segrefine/mesh_io.h"
+#include "segrefine/options_schema.h"
 #include "segrefine/refine.h"
+#include "segrefine/report_json.h"
 
 namespace segrefine::cli {
 namespace {
@@ -42,36 +44,7 @@ IntVector read_region(const std::string& path, Eigen::Index faces) {
 void write_report(const std::string& path, const RefineResult& result) {
   std::ofstream out(path);
   if (!out) throw std::invalid_argument(path + ": cannot write the report");
-  const RefineReport& r = result.report;
-  JsonWriter json(out);
-  json.begin_object();
-  json.key("steps").value(r.steps).key("max_steps").value(r.max_steps).key("converged").value(r.converged);
-  json.key("reason").value(r.reason);
-  // CPU seconds of the engine's thread; steps, reinitialise and periods are the parts of flow.
-  json.key("seconds").begin_object().key("precompute").value(r.seconds_precompute).key("flow").value(r.seconds_flow);
-  json.key("steps").value(r.seconds_steps).key("reinitialise").value(r.seconds_reinitialise);
-  json.key("periods").value(r.seconds_periods).key("bare_product").value(r.seconds_bare_product);
-  json.key("output").value(r.seconds_output).key("search").value(r.seconds_search).end_object();
-  json.key("search").begin_object().key("tubes").value(r.search_tubes);
-  json.key("faces_changed").value(r.search_faces_changed).key("sweeps").value(r.search_sweeps);
-  json.key("fidelity").value(r.fidelity).end_object();
-  json.key("band_size").value(r.band_size).key("max_band_size").value(r.max_band_size);
-  json.key("reinitialisations").value(r.reinitialisations).key("band_rebuilds").value(r.band_rebuilds);
-  json.key("mass_scaled_vertices").value(r.mass_scaled_vertices);
-  json.key("solver_iterations").value(r.solver_iterations).key("solver_retries").value(r.solver_retries);
-  json.key("time_step").value(r.time_step);
-  json.key("gamma").value(r.gamma).key("mean_edge_length").value(r.mean_edge_length);
-  json.key("curve_count").value(r.curve_count).key("curve_length").value(r.curve_length);
-  json.key("junctions").value(static_cast<int>(result.curves.junctions.size()));
-  json.key("energy_before").value(r.energy_before).key("energy_after").value(r.energy_after);
-  json.key("events").begin_array();
-  for (const auto& e : r.events) {
-    json.begin_object().key("kind").value(e.kind).key("label").value(e.label).key("step").value(e.step);
-    json.key("components_before").value(e.components_before).key("components_after").value(e.components_after);
-    json.end_object();
-  }
-  json.end_array().end_object();
-  out << "\n";
+  out << report_json(result);
 }
 
 }  // namespace
@@ -104,6 +77,7 @@ int run_refine(int argc, char** argv) {
 
   RefineResult result;
   try {
+    validate(options);
     result = refine(V, F, labels, options);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(mesh_path + ": " + e.what());

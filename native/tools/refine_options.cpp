@@ -7,17 +7,10 @@
 #include <stdexcept>
 
 #include "segrefine/option_names.h"
+#include "segrefine/options_schema.h"
 
 namespace segrefine::cli {
 namespace {
-
-// A default as --help prints it: the shortest text that reads back as the same number ("0.3", not "0.300000").
-std::string default_text(double value) {
-  std::ostringstream text;
-  text << value;
-  return text.str();
-}
-std::string default_text(int value) { return std::to_string(value); }
 
 // Command-line spellings use dashes where Python's use underscores ("semi-implicit").
 std::string dashed(std::string name) {
@@ -32,36 +25,62 @@ std::string underscored(std::string name) {
   return name;
 }
 
-template <class Enum>
-std::vector<std::string> cli_names(const std::vector<OptionName<Enum>>& names, std::optional<Enum> skip = {}) {
+// The canonical spelling of the choice `spelling` names.
+std::string canonical(const OptionSchema& o, const std::string& spelling) {
+  RefineOptions probe;
+  o.set(probe, spelling);
+  return std::get<std::string>(o.get(probe));
+}
+
+// Custom needs an indicator per vertex, which only the Python module takes.
+bool python_only(const OptionSchema& o, const std::string& canonical_name) {
+  return o.name == "criterion" && parse_option_name(criterion_names(), canonical_name) == Criterion::Custom;
+}
+
+std::vector<std::string> cli_choices(const OptionSchema& o) {
   std::vector<std::string> out;
-  for (const std::string& name : canonical_names(names))
-    if (!skip || parse_option_name(names, name) != skip) out.push_back(dashed(name));
+  for (const std::string& name : o.choices)
+    if (!python_only(o, name)) out.push_back(dashed(name));
   return out;
 }
 
-// "a (default) | b | c".
-template <class Enum>
-std::string choices_help(const std::vector<OptionName<Enum>>& names, Enum fallback, std::optional<Enum> skip = {}) {
-  const std::string chosen = dashed(option_name(names, fallback));
-  std::string out;
-  for (const std::string& name : cli_names(names, skip))
-    out += (out.empty() ? "" : " | ") + name + (name == chosen ? " (default)" : "");
-  return out;
+std::string default_text(const OptionSchema& o) {
+  const OptionValue value = option_default(o);
+  if (std::holds_alternative<std::monostate>(value)) return "automatic";
+  const double number = std::holds_alternative<int>(value) ? std::get<int>(value) : std::get<double>(value);
+  return number_text(number) + (o.automatic == value ? " (automatic)" : "");
 }
 
-// The value of `option` among `names` (dashes or underscores), or std::invalid_argument listing the choices.
-template <class Enum>
-Enum parse_choice(const ParsedArgs& args, const char* option, const std::vector<OptionName<Enum>>& names, Enum fallback,
-                  std::optional<Enum> skip = {}) {
-  if (!args.has(option)) return fallback;
-  const std::string text = args.value(option);
-  auto value = parse_option_name(names, text);
-  if (!value) value = parse_option_name(names, underscored(text));
-  if (!value || value == skip)
-    throw std::invalid_argument(std::string(option) + ": " + join_alternatives(cli_names(names, skip)) + ", got '" +
-                                text + "'");
-  return *value;
+// The --help line: the schema's help, then the choices ("a (default) | b") or the limits and the default.
+std::string help_line(const OptionSchema& o) {
+  if (o.type == OptionType::Bool) return o.help;
+  if (o.type == OptionType::Choice) {
+    const std::string chosen = dashed(std::get<std::string>(option_default(o)));
+    std::string out;
+    for (const std::string& name : cli_choices(o))
+      out += (out.empty() ? "" : " | ") + name + (name == chosen ? " (default)" : "");
+    return o.help + ": " + out;
+  }
+  return o.help + "; must " + option_requirement(o) + "; default " + default_text(o);
+}
+
+// The value of o's flag, as the schema's type; errors name the flag.
+OptionValue flag_value(const OptionSchema& o, const ParsedArgs& args) {
+  const std::string text = args.value(o.flag);
+  switch (o.type) {
+    case OptionType::Bool:
+      return true;
+    case OptionType::Int:
+      return parse_int(o.flag, text);
+    case OptionType::Number:
+      return parse_double(o.flag, text);
+    case OptionType::Choice:
+      break;
+  }
+  for (const std::string& spelling : {text, underscored(text)})
+    for (const std::string& accepted : o.spellings)
+      if (spelling == accepted && !python_only(o, canonical(o, spelling))) return spelling;
+  throw std::invalid_argument(o.flag + ": " + join_alternatives(cli_choices(o)) + ", got '" + text + "'");
 }
 
 // One "r g b" line per vertex (or per face corner), sRGB in [0, 1].
@@ -99,48 +118,20 @@ Colours read_colours(const std::string& path, Eigen::Index expected, const char*
 }  // namespace
 
 std::vector<OptionSpec> refine_option_specs() {
-  const RefineOptions d;
-  const auto automatic = [](double value) { return value == 0 ? std::string("0 (automatic)") : default_text(value); };
-  return {
-      // Custom needs an indicator per vertex, which only the Python module takes.
-      {"--criterion", "C", 1, false, choices_help(criterion_names(), d.criterion, {Criterion::Custom})},
-      {"--colours", "FILE", 1, false, "for --criterion colour: one 'r g b' line (sRGB 0-1) per vertex"},
-      {"--corner-colours", "", 0, false, "the --colours file has one line per face corner (3 per face)"},
-      {"--colour-measure", "M", 1, false, choices_help(colour_measure_names(), d.colour.measure)},
-      {"--gamma", "G", 1, false, "scale of Eq. 5, default " + automatic(d.concavity.gamma)},
-      {"--balloon", "NU", 1, false,
-       "balloon force nu (Section 7.1), > 0 grows segments, default " + default_text(d.flow.balloon)},
-      {"--band", "K", 1, false, "narrow band in rings, default " + default_text(d.flow.band_rings)},
-      {"--reinit", "K", 1, false, "reinitialise every K steps, default " + default_text(d.flow.reinit_interval)},
-      {"--max-steps", "N", 1, false,
-       "step cap (a safety net), default " + default_text(d.flow.max_steps) + " = automatic (" +
-           std::to_string(kAutomaticExplicitSteps) + " explicit, " + std::to_string(kAutomaticSemiImplicitSteps) +
-           " semi-implicit); 0 = no flow"},
-      {"--scheme", "S", 1, false, choices_help(scheme_names(), d.flow.scheme)},
-      {"--time-step", "DT", 1, false, "time step, default " + automatic(d.flow.time_step)},
-      {"--single-level-set", "", 0, false, "the paper's single U (two-colourable segmentations only)"},
-      {"--keep-segments", "", 0, false, "no segment vanishes (each keeps at least one vertex)"},
-      {"--search-width", "W", 1, false,
-       "tube half-width around each boundary, fraction of sqrt(smaller segment's area), default " +
-           default_text(d.search.width) + " (0 = none)"},
-      {"--fidelity", "L", 1, false,
-       "weight of the area moved, fraction of 1 / tube half-width, default " +
-           (d.search.fidelity ? default_text(*d.search.fidelity) : std::string("automatic (weaker for constriction)"))},
-  };
+  std::vector<OptionSpec> specs;
+  for (const OptionSchema& o : refine_options_schema())
+    if (!o.flag.empty()) specs.push_back({o.flag, o.metavar, o.type == OptionType::Bool ? 0 : 1, false, help_line(o)});
+  specs.push_back({"--colours", "FILE", 1, false, "for --criterion colour: one 'r g b' line (sRGB 0-1) per vertex"});
+  specs.push_back({"--corner-colours", "", 0, false, "the --colours file has one line per face corner (3 per face)"});
+  return specs;
 }
 
 RefineOptions parse_refine_options(const ParsedArgs& args, const Vertices& V, const Faces& F) {
   RefineOptions options;
-  auto set_int = [&](const char* name, int& target) {
-    if (args.has(name)) target = parse_int(name, args.value(name));
-  };
-  auto set_double = [&](const char* name, double& target) {
-    if (args.has(name)) target = parse_double(name, args.value(name));
-  };
-  options.criterion = parse_choice(args, "--criterion", criterion_names(), options.criterion, {Criterion::Custom});
+  for (const OptionSchema& o : refine_options_schema())
+    if (!o.flag.empty() && args.has(o.flag)) o.set(options, flag_value(o, args));
   if (options.criterion == Criterion::Colour && !args.has("--colours"))
     throw std::invalid_argument("--criterion colour needs --colours FILE");
-  options.colour.measure = parse_choice(args, "--colour-measure", colour_measure_names(), options.colour.measure);
   if (args.has("--colours")) {
     if (options.criterion != Criterion::Colour) throw std::invalid_argument("--colours needs --criterion colour");
     const bool corners = args.has("--corner-colours");
@@ -148,20 +139,6 @@ RefineOptions parse_refine_options(const ParsedArgs& args, const Vertices& V, co
         read_colours(args.value("--colours"), corners ? 3 * F.rows() : V.rows(), corners ? "face corners" : "vertices");
     options.vertex_colours = corners ? corner_to_vertex_colours(F, V, colours, static_cast<int>(V.rows())) : colours;
   }
-  // One scale for both indicators: only the criterion's own is used.
-  set_double("--gamma", options.concavity.gamma);
-  options.colour.gamma = options.concavity.gamma;
-  set_double("--balloon", options.flow.balloon);
-  set_int("--band", options.flow.band_rings);
-  set_int("--reinit", options.flow.reinit_interval);
-  set_int("--max-steps", options.flow.max_steps);
-  set_double("--time-step", options.flow.time_step);
-  options.flow.scheme = parse_choice(args, "--scheme", scheme_names(), options.flow.scheme);
-  if (args.has("--single-level-set")) options.single_level_set = true;
-  if (args.has("--keep-segments")) options.flow.keep_segments = true;
-  set_double("--search-width", options.search.width);
-  // Assigned, not through set_double: an unset fidelity may mean "automatic" in the core.
-  if (args.has("--fidelity")) options.search.fidelity = parse_double("--fidelity", args.value("--fidelity"));
   return options;
 }
 

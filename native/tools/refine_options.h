@@ -1,6 +1,6 @@
 // The refine options of the commands that run a refinement (segrefine refine, segrefine cut): their --help lines and
-// their parsing into RefineOptions. Absent options keep RefineOptions' defaults, and --help prints those defaults,
-// so each default has its home in the core's option structs, not here; enum spellings come from option_names.h.
+// their parsing into RefineOptions, both from the core's options schema (options_schema.h): each flag, default,
+// limit and spelling is defined there. Absent options keep RefineOptions' defaults.
 #pragma once
 
 #include <vector>
@@ -10,13 +10,12 @@
 
 namespace segrefine::cli {
 
-// --criterion (concavity | colour | constriction), --colours, --corner-colours, --colour-measure, --gamma, --balloon,
-// --band, --reinit, --max-steps, --scheme, --time-step, --single-level-set, --keep-segments, --search-width,
-// --fidelity.
+// The schema's options that have a flag, then --colours FILE and --corner-colours.
 std::vector<OptionSpec> refine_option_specs();
 
 // V, F: the mesh the options are for (the colour files have a row per vertex or per face corner). Throws
-// std::invalid_argument naming the option for a bad value.
+// std::invalid_argument naming the flag for a value of the wrong type or an unknown spelling; limits are checked by
+// validate() (options_schema.h).
 RefineOptions parse_refine_options(const ParsedArgs& args, const Vertices& V, const Faces& F);
 
 }  // namespace segrefine::cli

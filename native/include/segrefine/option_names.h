@@ -1,7 +1,5 @@
-// The spellings of the refine options' enum values, shared by the Python module, the command line and (through the
-// module's refine_defaults()) the add-on: each name is written here once. The defaults themselves are the member
-// initialisers of RefineOptions and its parts (refine.h, level_set_flow.h, boundary_search.h, concavity.h, colour.h);
-// the fronts read them from a default-constructed RefineOptions.
+// The spellings of the refine options' enum values: each name is written here once, and the options schema
+// (options_schema.h) gives them to the Python module, the command line and (through the module) the add-on.
 #pragma once
 
 #include <optional>
