@@ -1,5 +1,7 @@
 #include "segrefine/report_json.h"
 
+#include <iterator>
+
 #include <nlohmann/json.hpp>
 
 namespace segrefine {
@@ -14,6 +16,11 @@ std::string report_json(const RefineResult& result) {
                       {"step", e.step},
                       {"components_before", e.components_before},
                       {"components_after", e.components_after}});
+  // Vertices per FitKind (local_fit.h), in its order.
+  const char* const kFitKinds[] = {"quadratic", "quadratic_two_ring", "linear", "linear_two_ring"};
+  nlohmann::ordered_json fit_kinds = nlohmann::ordered_json::object();
+  for (size_t k = 0; k < r.fit_kind_counts.size() && k < std::size(kFitKinds); ++k)
+    fit_kinds[kFitKinds[k]] = r.fit_kind_counts[k];
   const nlohmann::ordered_json report = {
       {"steps", r.steps},
       {"max_steps", r.max_steps},
@@ -52,11 +59,7 @@ std::string report_json(const RefineResult& result) {
       {"energy_before", r.energy_before},
       {"energy_after", r.energy_after},
       {"energy_history", r.energy_history},
-      {"fit_kinds",
-       {{"quadratic", r.fit_kind_counts.at(0)},
-        {"quadratic_two_ring", r.fit_kind_counts.at(1)},
-        {"linear", r.fit_kind_counts.at(2)},
-        {"linear_two_ring", r.fit_kind_counts.at(3)}}},
+      {"fit_kinds", fit_kinds},
       {"events", events},
   };
   return report.dump(2) + "\n";
