@@ -6,7 +6,7 @@ import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .options import DEFAULTS, parse_option
+from .options import SCHEMA, parse_option
 
 PATH_COLUMNS = ("mesh", "labels", "truth")
 REQUIRED_COLUMNS = ("mesh", "labels")
@@ -54,10 +54,10 @@ def read_manifest(path, base_options=None):
         raise ManifestError(f"{path}: cannot read the manifest ({e.strerror})") from None
     reader = csv.DictReader(text.splitlines())
     columns = reader.fieldnames or []
-    unknown = [c for c in columns if c not in (*PATH_COLUMNS, "name", *DEFAULTS)]
+    unknown = [c for c in columns if c not in (*PATH_COLUMNS, "name", *SCHEMA)]
     if unknown:
         raise ManifestError(f"{path}:1: unknown column '{unknown[0]}' (columns: {', '.join(PATH_COLUMNS)}, name, "
-                            f"and refine options: {', '.join(DEFAULTS)})")
+                            f"and refine options: {', '.join(SCHEMA)})")
     missing = [c for c in REQUIRED_COLUMNS if c not in columns]
     if missing:
         raise ManifestError(f"{path}:1: the header has no '{missing[0]}' column")
@@ -75,7 +75,7 @@ def read_manifest(path, base_options=None):
         row.mesh, row.labels = (str(base / record[c].strip()) for c in REQUIRED_COLUMNS)
         row.truth = [str(base / t.strip()) for t in record.get("truth", "").split(";") if t.strip()]
         for column in columns:
-            if column in DEFAULTS and record[column].strip():
+            if column in SCHEMA and record[column].strip():
                 try:
                     row.options[column] = parse_option(column, record[column])
                 except ValueError as e:

@@ -1,48 +1,47 @@
-"""refine() options given as text (manifest cells, command-line flags), typed by the core's own defaults: the names
-and types come from `_segrefine.refine_defaults()`, so there is no second list of options to keep in step."""
+"""refine() options given as text (manifest cells, command-line flags), read with the core's options schema
+(`_segrefine.options_schema()`: names, types, defaults, spellings), so there is no second list of options to keep in
+step. The core checks the ranges when it refines."""
 import argparse
 
 import _segrefine
 
-DEFAULTS = _segrefine.refine_defaults()
+SCHEMA = {option["name"]: option for option in _segrefine.options_schema()}
 _TRUE, _FALSE = {"true", "yes", "1"}, {"false", "no", "0"}
-
-
-def option_type(name):
-    """The Python type of an option's values. A None default means "automatic" for a number (fidelity)."""
-    default = DEFAULTS[name]
-    return float if default is None else type(default)
+_TYPES = {"int": (int, "an integer"), "float": (float, "a number")}
 
 
 def parse_option(name, text):
-    """`text` as a value of option `name`; ValueError saying what was expected. The core checks ranges and enum
-    spellings itself when it refines."""
-    if name not in DEFAULTS:
-        raise ValueError(f"refine() has no option '{name}' (its options: {', '.join(DEFAULTS)})")
-    kind = option_type(name)
-    if kind is bool:
-        if text.strip().lower() in _TRUE | _FALSE:
-            return text.strip().lower() in _TRUE
+    """`text` as a value of option `name`; ValueError saying what was expected."""
+    if name not in SCHEMA:
+        raise ValueError(f"refine() has no option '{name}' (its options: {', '.join(SCHEMA)})")
+    option, text = SCHEMA[name], text.strip()
+    if option["type"] == "bool":
+        if text.lower() in _TRUE | _FALSE:
+            return text.lower() in _TRUE
         raise ValueError(f"{name} must be true or false, got '{text}'")
+    if option["type"] == "str":
+        if option["spellings"] is not None and text not in option["spellings"]:
+            raise ValueError(f"{name} must be one of {', '.join(option['allowed'])}, got '{text}'")
+        return text
+    kind, expected = _TYPES[option["type"]]
     try:
-        return kind(text.strip()) if kind is not str else text.strip()
+        return kind(text)
     except ValueError:
-        expected = {int: "an integer", float: "a number"}[kind]
         raise ValueError(f"{name} must be {expected}, got '{text}'") from None
 
 
 def add_option_flags(parser):
     """One flag per refine option (`--max-steps N`, `--keep-segments/--no-keep-segments`, ...); only the flags given
     end up in the parsed namespace."""
-    group = parser.add_argument_group("refine options (defaults: the core's refine_defaults())")
-    for name, default in DEFAULTS.items():
-        flag = "--" + name.replace("_", "-")
-        if option_type(name) is bool:
+    group = parser.add_argument_group("refine options (defaults: the core's)")
+    for name, option in SCHEMA.items():
+        flag, text = "--" + name.replace("_", "-"), f"{option['help']} (default {option['default']!r})"
+        if option["type"] == "bool":
             group.add_argument(flag, dest=name, action=argparse.BooleanOptionalAction, default=argparse.SUPPRESS,
-                               help=f"default {default}")
+                               help=text)
         else:
-            group.add_argument(flag, dest=name, metavar="VALUE", default=argparse.SUPPRESS,
-                               type=lambda text, name=name: _flag_value(name, text), help=f"default {default!r}")
+            group.add_argument(flag, dest=name, metavar="VALUE", default=argparse.SUPPRESS, help=text,
+                               type=lambda value, name=name: _flag_value(name, value))
 
 
 def _flag_value(name, text):
@@ -54,4 +53,4 @@ def _flag_value(name, text):
 
 def given_options(namespace):
     """The refine options set on the command line, {name: value}."""
-    return {name: value for name, value in vars(namespace).items() if name in DEFAULTS}
+    return {name: value for name, value in vars(namespace).items() if name in SCHEMA}

@@ -30,7 +30,7 @@ def write_atomically(path, write):
 def write_json(path, data):
     def dump(temporary):
         with open(temporary, "w") as f:
-            json.dump(data, f, indent=1, default=float)
+            json.dump(data, f, indent=1)
             f.write("\n")
     write_atomically(path, dump)
 

@@ -1,6 +1,5 @@
 """One manifest row on a Dask worker: read, refine, score, write. Runs in the worker's process, so it imports the
 native module there."""
-import math
 import os
 import socket
 import time
@@ -20,15 +19,6 @@ def mean_scores(V, F, labels, references):
         values = [s[name] for s in scores if name != "CD" or s["CD_defined"]]
         mean[name] = sum(values) / len(values) if values else None
     return mean
-
-
-def _clean(report):
-    """The core's report with NaN as None, so the file is standard JSON."""
-    if isinstance(report, dict):
-        return {k: _clean(v) for k, v in report.items()}
-    if isinstance(report, list):
-        return [_clean(v) for v in report]
-    return None if isinstance(report, float) and math.isnan(report) else report
 
 
 def _reason(error):
@@ -61,8 +51,8 @@ def refine_row(row, out_dir):
         return {"failed": f"{row.mesh}: scores: {_reason(e)}"}
     write_atomically(files.labels, lambda path: _segrefine.write_labels(path, out["face_labels"]))
     write_atomically(files.curves, lambda path: _segrefine.write_curves_obj(path, out["curves"]))
-    report = _clean(out["report"])
-    report["batch"] = {"inputs": row.inputs, "seconds": time.perf_counter() - start, "scores": _clean(scores),
+    report = out["report"]
+    report["batch"] = {"inputs": row.inputs, "seconds": time.perf_counter() - start, "scores": scores,
                        "references": len(references), "worker": f"{socket.gethostname()}:{os.getpid()}"}
     write_json(files.report, report)
     return report

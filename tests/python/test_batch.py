@@ -91,6 +91,7 @@ def test_option_columns_override_flags(tmp_path):
     ("mesh", "blob0.off", ":1: the header has no 'labels' column"),
     ("mesh,labels,max_steps", "blob0.off,blob0.seg,many", ":2: max_steps must be an integer, got 'many'"),
     ("mesh,labels,keep_segments", "blob0.off,blob0.seg,maybe", ":2: keep_segments must be true or false"),
+    ("mesh,labels,scheme", "blob0.off,blob0.seg,sideways", ":2: scheme must be one of semi_implicit, explicit, got"),
     ("mesh,labels", "missing.off,blob0.seg", ":2: "),
     ("mesh,labels", "blob0.off,blob0.seg\nblob0.off,blob0.seg", ":3: the name 'blob0' is taken by line 2"),
     ("mesh,labels,name", "blob0.off,blob0.seg,../up", ":2: '../up' is not a plain file name"),
