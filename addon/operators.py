@@ -206,8 +206,8 @@ class SEGREFINE_OT_refine(bpy.types.Operator):
         if context.mode not in ('OBJECT', 'EDIT_MESH'):
             cls.poll_message_set("Switch to Object or Edit Mode")
             return False
-        if modal_state["running"]:
-            cls.poll_message_set("A refinement is already running (Esc cancels it)")
+        if modal_state["running"] or auto_state["running"]:
+            cls.poll_message_set("A refinement or Auto-segment is running (Esc cancels it)")
             return False
         if not target_objects(context):
             cls.poll_message_set("Select a mesh object")
@@ -316,7 +316,7 @@ class SEGREFINE_OT_refine(bpy.types.Operator):
         if self._preview and updates != self._drawn_updates and curves is not None:
             self._drawn_updates = updates
             self._update_preview(self._jobs[self._index].object, curves)
-        self._tag_redraw(context)
+        tag_redraw(context)
         if self._cancel and not self._latest["done"]:
             # The core checks the callback every step; give up waiting after 5 s (its result is dropped).
             if time.monotonic() - self._cancel_time > 5.0:
@@ -346,7 +346,7 @@ class SEGREFINE_OT_refine(bpy.types.Operator):
         bpy.types.SpaceView3D.draw_handler_remove(self._draw_handle, 'WINDOW')
         self._batch = None
         modal_state["running"] = False
-        self._tag_redraw(context)
+        tag_redraw(context)
         for level, text in messages:
             self.report({level}, text)
             print(text, flush=True)
@@ -355,13 +355,6 @@ class SEGREFINE_OT_refine(bpy.types.Operator):
     def cancel(self, context):  # Blender ends the operator (window closed, file loaded)
         self._cancel = True
         self._finish(context, {'CANCELLED'}, ('WARNING', "segrefine: cancelled"))
-
-    @staticmethod
-    def _tag_redraw(context):
-        screen = context.window.screen if context.window else None
-        for area in (screen.areas if screen else ()):
-            if area.type == 'VIEW_3D':
-                area.tag_redraw()
 
     def _update_preview(self, obj, curves):
         """A line batch of the latest curves in world space (no scene data is touched while running)."""
@@ -402,6 +395,14 @@ class SEGREFINE_OT_refine(bpy.types.Operator):
         modal_state["draws"] += 1
 
 
+def tag_redraw(context):
+    """Redraw the 3D viewports (the panel and the preview)."""
+    screen = context.window.screen if context.window else None
+    for area in (screen.areas if screen else ()):
+        if area.type == 'VIEW_3D':
+            area.tag_redraw()
+
+
 def poll_active_mesh(cls, context, modes):
     """An operator's poll: the active object is a mesh and the context mode one of `modes`."""
     obj = context.active_object
@@ -414,46 +415,113 @@ def poll_active_mesh(cls, context, modes):
     return True
 
 
+# What the running Auto-segment shows; read by the panel and the UI test.
+auto_state = {"running": False, "object": "", "started": 0.0}
+
+
 class SEGREFINE_OT_auto_segment(bpy.types.Operator):
     bl_idname = "segrefine.auto_segment"
     bl_label = "Auto-segment"
-    bl_description = ("Segment the active mesh automatically (CGAL shape diameter function) into the INT face "
-                      "attribute 'segrefine_initial', and use it as the segmentation to refine")
+    bl_description = ("Segment the active closed mesh automatically (CGAL shape diameter function) into the INT face "
+                      "attribute 'segrefine_initial', and make it the Source to refine. Esc cancels")
     bl_options = {'REGISTER', 'UNDO'}
 
     @classmethod
     def poll(cls, context):
+        if auto_state["running"]:
+            cls.poll_message_set("Auto-segment is already running (Esc cancels it)")
+            return False
         return poll_active_mesh(cls, context, ('OBJECT',))
 
     def execute(self, context):
         settings = context.scene.segrefine
         obj = context.active_object
         try:
-            auto_segment(obj, settings.auto_segments, settings.auto_smoothing)
+            labels = auto_segment(obj, settings.auto_segments, settings.auto_smoothing)
         except _expected_errors() as error:
             self.report({'ERROR'}, _message(error))
             return {'CANCELLED'}
+        return self._done(context, obj, labels)
+
+    def invoke(self, context, event):
+        """The SDF segmentation is one blocking call of the core (it releases the GIL): it runs in a thread, a timer
+        polls it, Esc stops waiting for it and leaves the scene as it was (its result is dropped)."""
+        if bpy.app.background:
+            return self.execute(context)
+        settings = context.scene.segrefine
+        self._object = context.active_object
+        try:
+            self._mesh = sdf_input(self._object)
+            segment_sdf = native.require("segment_sdf")
+        except _expected_errors() as error:
+            self.report({'ERROR'}, _message(error))
+            return {'CANCELLED'}
+        # The thread sees only these locals: a cancelled operator is freed while the call still runs.
+        outcome = self._outcome = {}
+        clusters, smoothing = settings.auto_segments, settings.auto_smoothing
+        V, F = self._mesh.V, self._mesh.F
+
+        def work():
+            try:
+                outcome["labels"] = segment_sdf(V, F, clusters=clusters, smoothing=smoothing)
+            except BaseException as error:  # reported by the modal handler in the main thread
+                outcome["error"] = error
+        threading.Thread(target=work, name="segrefine-sdf", daemon=True).start()
+        auto_state.update(running=True, object=self._object.name, started=time.monotonic())
+        self._timer = context.window_manager.event_timer_add(0.1, window=context.window)
+        context.window_manager.modal_handler_add(self)
+        return {'RUNNING_MODAL'}
+
+    def modal(self, context, event):
+        if event.type == 'ESC' and event.value == 'PRESS':
+            return self._stop(context, {'CANCELLED'}, 'WARNING', "segrefine: Auto-segment cancelled")
+        if event.type != 'TIMER':
+            return {'PASS_THROUGH'}
+        tag_redraw(context)
+        if "error" in self._outcome:
+            return self._stop(context, {'CANCELLED'}, 'ERROR', _message(self._outcome["error"]))
+        if "labels" not in self._outcome:
+            return {'RUNNING_MODAL'}
+        self._stop(context, {'FINISHED'})
+        return self._done(context, self._object, write_sdf_labels(self._object, self._mesh, self._outcome["labels"]))
+
+    def _stop(self, context, status, level=None, message=None):
+        context.window_manager.event_timer_remove(self._timer)
+        auto_state["running"] = False
+        tag_redraw(context)
+        if message:
+            self.report({level}, message)
+        return status
+
+    def _done(self, context, obj, labels):
+        settings = context.scene.segrefine
         settings.segmentation_source = 'ATTRIBUTE'
         settings.attribute_name = INITIAL_ATTRIBUTE
-        self.report({'INFO'}, "segrefine: %s segmented into the attribute %r" % (obj.name, INITIAL_ATTRIBUTE))
+        self.report({'INFO'}, "segrefine: %s segmented into %d segments in the attribute %r, now the Source"
+                    % (obj.name, len(np.unique(labels)), INITIAL_ATTRIBUTE))
         return {'FINISHED'}
 
 
 INITIAL_ATTRIBUTE = "segrefine_initial"
 
 
-def auto_segment(obj, clusters=5, smoothing=0.26):
-    """Write CGAL SDF labels of `obj` into its INT face attribute 'segrefine_initial' (replacing an older one)."""
-    segment_sdf = native.require("segment_sdf")
+def sdf_input(obj):
+    """obj's base mesh for the SDF segmentation: InputError unless it is closed (the core's SDF needs that)."""
     mesh_arrays = blender_io.read_mesh(obj)
     edges = np.sort(mesh_arrays.F[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
     _, uses = np.unique(edges, axis=0, return_counts=True)
-    if (uses == 1).any():  # the SDF segmentation of the core crashes on open meshes (reported)
-        raise blender_io.InputError("Auto-segment needs a closed mesh; %r has %d boundary edges"
-                                    % (obj.name, int((uses == 1).sum())))
-    triangle_labels = np.asarray(segment_sdf(mesh_arrays.V, mesh_arrays.F, clusters=clusters, smoothing=smoothing),
-                                 dtype=np.int32)
-    labels = pipeline.polygon_labels_from_triangles(triangle_labels, mesh_arrays.triangle_polygons,
+    if (uses == 1).any():
+        raise blender_io.InputError(
+            "Auto-segment needs a closed mesh; %r has %d boundary edges: close them (Mesh > Clean Up > Fill Holes) "
+            "or choose a Source drawn by hand" % (obj.name, int((uses == 1).sum())))
+    return mesh_arrays
+
+
+def write_sdf_labels(obj, mesh_arrays, triangle_labels):
+    """Per-polygon SDF labels from per-triangle ones, into obj's INT face attribute 'segrefine_initial' (replacing
+    an older one)."""
+    labels = pipeline.polygon_labels_from_triangles(np.asarray(triangle_labels, dtype=np.int32),
+                                                    mesh_arrays.triangle_polygons,
                                                     pipeline.triangle_areas(mesh_arrays.V, mesh_arrays.F),
                                                     mesh_arrays.polygon_count)
     mesh = obj.data
@@ -464,6 +532,14 @@ def auto_segment(obj, clusters=5, smoothing=0.26):
     attribute.data.foreach_set("value", labels)
     mesh.update()
     return labels
+
+
+def auto_segment(obj, clusters=5, smoothing=0.26):
+    """Write CGAL SDF labels of `obj` into its INT face attribute 'segrefine_initial' (synchronously)."""
+    segment_sdf = native.require("segment_sdf")
+    mesh_arrays = sdf_input(obj)
+    return write_sdf_labels(obj, mesh_arrays, segment_sdf(mesh_arrays.V, mesh_arrays.F, clusters=clusters,
+                                                          smoothing=smoothing))
 
 
 class SEGREFINE_OT_select_problems(bpy.types.Operator):

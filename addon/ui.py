@@ -2,6 +2,8 @@
 """The View3D sidebar tab "segrefine": the main panel (what is refined, from what, towards what) and its sub-panels
 Auto-segment, Results, Flow and Display. Every label fits the sidebar's default width (tests/blender/ui_modal.py
 checks it)."""
+import time
+
 import blf
 import bpy
 
@@ -127,7 +129,14 @@ class SEGREFINE_PT_auto_segment(SegrefineSubPanel, bpy.types.Panel):
         settings = context.scene.segrefine
         layout.prop(settings, "auto_segments")
         layout.prop(settings, "auto_smoothing")
-        layout.operator("segrefine.auto_segment", icon='MOD_EXPLODE')
+        state = operators.auto_state
+        if state["running"]:
+            column = layout.column(align=True)
+            column.label(text="%s: %.0f s" % (state["object"], time.monotonic() - state["started"]), icon='TIME')
+            column.label(text="Esc cancels", icon='CANCEL')
+        else:
+            layout.operator("segrefine.auto_segment", icon='MOD_EXPLODE')
+            layout.label(text="Closed meshes only", icon='INFO')
 
 
 class SEGREFINE_PT_results(SegrefineSubPanel, bpy.types.Panel):

@@ -124,16 +124,12 @@ def steps():
     with bpy.context.temp_override(window=window, area=area, region=region):
         bpy.ops.ed.undo_push(message="segrefine select small")
     before = snapshot()
-    with bpy.context.temp_override(window=window, area=area, region=region):
-        bpy.ops.segrefine.refine('INVOKE_DEFAULT', True)  # registered for the redo panel, as a click is
-    start = time.monotonic()
-    while operators.modal_state["running"] and time.monotonic() - start < TIMEOUT:
-        yield 0.2
+    seconds = yield from click(window, area, region, bpy.ops.segrefine.refine, operators.modal_state)
     if "Small_segrefine" not in bpy.data.objects:
         fail("the finished run made no curve object")
     if not any(group.name.startswith("segrefine_") for group in bpy.data.objects["Small"].vertex_groups):
         fail("the finished run made no vertex groups")
-    log("finished run in %.2f s: %d splines" % (time.monotonic() - start,
+    log("finished run in %.2f s: %d splines" % (seconds,
                                                len(bpy.data.objects["Small_segrefine"].data.splines)))
     summary = segrefine.blender_io.last_results(small)
     if summary is None or summary["vanished"] != ["2"] or summary["segments_before"] != 3:
@@ -153,11 +149,7 @@ def steps():
     log("ed.undo restored the scene")
 
     # 3. The redo panel offers the artist's options; changing one there runs again with it.
-    with bpy.context.temp_override(window=window, area=area, region=region):
-        bpy.ops.segrefine.refine('INVOKE_DEFAULT', True)
-    start = time.monotonic()
-    while operators.modal_state["running"] and time.monotonic() - start < TIMEOUT:
-        yield 0.2
+    yield from click(window, area, region, bpy.ops.segrefine.refine, operators.modal_state)
     operator = bpy.context.window_manager.operators[-1]
     if operator.bl_idname != "SEGREFINE_OT_refine":
         fail("the finished run is not the last operator (no redo panel): %s" % operator.bl_idname)
@@ -174,9 +166,72 @@ def steps():
         fail("redo with Keep Segments kept no segment: %s" % summary)
     log("redo with Keep Segments: segments %d -> %d" % (summary["segments_before"], summary["segments_after"]))
 
-    # 4. The panel, for the README.
+    # 4. Auto-segment runs modally; Esc cancels it and leaves the scene and the settings as they were.
+    yield from auto_segment_cancel(window, area, region, bpy.data.objects["Small"])
+
+    # 5. The panel, for the README.
     if screenshot_path:
         yield from panel_screenshot(window, area)
+
+
+def click(window, area, region, operator, state):
+    """Run `operator` as a click on its button does (invoked, registered for the redo panel, one undo step) and wait
+    until `state` says it ended; returns the seconds it took."""
+    with bpy.context.temp_override(window=window, area=area, region=region):
+        operator('INVOKE_DEFAULT', True)
+    start = time.monotonic()
+    while state["running"] and time.monotonic() - start < TIMEOUT:
+        yield 0.2
+    return time.monotonic() - start
+
+
+class SlowSdf:
+    """The compiled module with a segment_sdf that takes a few seconds more (time to press Esc)."""
+
+    def __init__(self, module):
+        self.module = module
+
+    def __getattr__(self, name):
+        return getattr(self.module, name)
+
+    def segment_sdf(self, *args, **kwargs):
+        time.sleep(3.0)
+        return self.module.segment_sdf(*args, **kwargs)
+
+
+def auto_segment_cancel(window, area, region, obj):
+    operators = segrefine.operators
+    settings = bpy.context.scene.segrefine
+    settings.segmentation_source, settings.attribute_name = 'MATERIAL', ""
+    obj_name = obj.name  # undo steps replace the object's Python reference
+    make_active(obj)
+    segrefine.native.set_module(SlowSdf(segrefine.native.get()))
+    with bpy.context.temp_override(window=window, area=area, region=region):
+        bpy.ops.ed.undo_push(message="segrefine auto-segment set-up")
+    before = snapshot()
+    with bpy.context.temp_override(window=window, area=area, region=region):
+        status = bpy.ops.segrefine.auto_segment('INVOKE_DEFAULT', True)
+    if status != {'RUNNING_MODAL'}:
+        fail("Auto-segment did not start modally: %s" % status)
+    yield 1.0
+    if not operators.auto_state["running"]:
+        fail("Auto-segment ended before Esc")
+    check_layout(window, area, [segrefine.ui.SEGREFINE_PT_auto_segment])
+    window.event_simulate(type='ESC', value='PRESS')
+    window.event_simulate(type='ESC', value='RELEASE')
+    yield 0.3
+    if operators.auto_state["running"]:
+        fail("Esc did not cancel Auto-segment")
+    yield 3.0  # the abandoned SDF call ends meanwhile: its result must not reach the scene
+    if snapshot() != before or (settings.segmentation_source, settings.attribute_name) != ('MATERIAL', ""):
+        fail("the cancelled Auto-segment changed the scene or the settings")
+    log("Esc cancelled Auto-segment; the scene and the settings are unchanged")
+    seconds = yield from click(window, area, region, bpy.ops.segrefine.auto_segment, operators.auto_state)
+    segrefine.native.set_module(None)
+    if "segrefine_initial" not in bpy.data.objects[obj_name].data.attributes \
+            or settings.attribute_name != "segrefine_initial":
+        fail("the finished Auto-segment wrote no segrefine_initial or did not make it the Source")
+    log("Auto-segment finished in %.1f s" % seconds)
 
 
 def check_layout(window, area, panels):
