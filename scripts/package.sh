@@ -6,10 +6,13 @@
 #                                                      `blender --command extension build` in the trixie chroot
 #                                                      (Blender 4.3.2, Python 3.13), checked with `extension
 #                                                      validate`, installed there and run once.
+#   segrefine-VERSION-blender4.2-py311-linux-x64.zip  extension for the official Blender 4.2 to 5.0 builds (their
+#                                                      Python 3.11), module built here in build-release: made and
+#                                                      checked by scripts/release.sh
 # The compiled module works with one Python minor version only: the file name says which (pyXY), and so does
 # python_version.txt inside; the add-on names both versions when they do not match.
 #
-#   scripts/package.sh              both packages (the extension needs root for the chroot; see scripts/trixie.sh)
+#   scripts/package.sh              all three (the extensions need root for the chroots; see scripts/trixie.sh)
 #   scripts/package.sh --legacy     only the 3.4 zip
 # Environment: SEGREFINE_BUILD_DIR (host build dir, default build), SEGREFINE_JOBS (ninja -j, default 2).
 #   scripts/package.sh --extension-here BUILD_DIR OUT_DIR   (used inside the chroot) build+validate+install+run
@@ -17,18 +20,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 version=$(sed -n 's/^version = "\(.*\)"/\1/p' blender_manifest.toml)
 
-stage_package() {  # stage_package BUILD_DIR DEST: the staged add-on without caches, with python_version.txt
-  local build=$1 dest=$2
-  rm -rf "$dest"
-  mkdir -p "$dest"
-  cp "$build"/addon/segrefine/*.py "$build"/addon/segrefine/_segrefine*.so "$build"/addon/segrefine/blender_manifest.toml \
-    "$dest"/
-  local so py
-  so=$(basename "$dest"/_segrefine*.so)
-  py=$(echo "$so" | sed -n 's/.*cpython-\([0-9]\)\([0-9]*\).*/\1.\2/p')
-  echo "$py" >"$dest/python_version.txt"
-  echo "$py"
-}
+source scripts/stage_package.sh
 
 if [ "${1:-}" = "--extension-here" ]; then
   build=$2 out=$3
@@ -78,4 +70,5 @@ echo "package.sh: $legacy (legacy add-on, Python $py, Blender 3.4)"
 root=${SEGREFINE_TRIXIE:-/var/cache/segrefine/trixie}
 scripts/trixie.sh -- scripts/package.sh --extension-here build /src/segrefine/dist
 cp "$root"/src/segrefine/dist/segrefine-"$version"-blender4*.zip dist/
+scripts/release.sh
 ls -l dist/

@@ -21,5 +21,6 @@ UBSAN_OPTIONS=print_stacktrace=1 SEGREFINE_BUILD=build-asan PYTHONPATH=build:bui
 # Fuzz tier: the libFuzzer targets (mesh readers, refine on small meshes) built with clang in build-fuzz, 60 s each.
 tests/fuzz/run.sh 60
 scripts/trixie.sh
-# Packages: the 3.4 zip and the 4.3 extension, each installed into its Blender and its operator run once.
+# Packages: the 3.4 zip and the 4.3 extension, each installed into its Blender and its operator run once; the
+# extension for the official 4.2-5.0 builds, validated and run in a bare bookworm chroot (scripts/release.sh).
 scripts/package.sh

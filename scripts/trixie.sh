@@ -18,59 +18,10 @@ packages=(
   python3-numpy python3-scipy python3-pytest libgtest-dev libgmock-dev xvfb xauth ca-certificates
   libcli11-dev nlohmann-json3-dev
 )
-start=$(date +%s)
-log() { echo "trixie.sh [$(($(date +%s) - start)) s]: $*"; }
-
-[ "$(id -u)" -eq 0 ] || { echo "trixie.sh: needs root (debootstrap, chroot, mount)" >&2; exit 2; }
-
-# The Debian mirror this machine's apt uses (deb822 .sources or one-line .list), else deb.debian.org.
-mirror=$(grep -hE '^URIs:' /etc/apt/sources.list.d/*.sources 2>/dev/null | awk '{print $2}' | grep -m1 '/debian/\?$' || true)
-[ -n "$mirror" ] || mirror=$(grep -hE '^deb ' /etc/apt/sources.list /etc/apt/sources.list.d/*.list 2>/dev/null \
-  | awk '{print $2}' | grep -m1 '/debian/\?$' || true)
-mirror=${mirror:-http://deb.debian.org/debian}
-
-if [ ! -x "$root/usr/bin/apt-get" ] || [ ! -e "$root/.segrefine-debootstrap-done" ]; then
-  log "debootstrap --variant=minbase trixie $root $mirror"
-  rm -rf "$root"
-  mkdir -p "$root"
-  debootstrap --variant=minbase trixie "$root" "$mirror" >"$root.debootstrap.log" 2>&1 \
-    || { tail -20 "$root.debootstrap.log" >&2; exit 1; }
-  touch "$root/.segrefine-debootstrap-done"
-  log "debootstrap done"
-else
-  log "reusing $root"
-fi
-
-mounted=()
-cleanup() {
-  for ((i = ${#mounted[@]} - 1; i >= 0; i--)); do umount -l "${mounted[i]}" 2>/dev/null || true; done
-}
-trap cleanup EXIT
-bind() {
-  mountpoint -q "$root$1" && return 0
-  mkdir -p "$root$1"
-  mount --bind "$1" "$root$1"
-  mounted+=("$root$1")
-}
-bind /proc
-bind /dev
-bind /dev/pts
-bind /sys
-cp -L /etc/resolv.conf "$root/etc/resolv.conf" 2>/dev/null || true
-[ -e "$root/etc/mtab" ] || ln -s /proc/self/mounts "$root/etc/mtab"
-
-in_chroot() { chroot "$root" /usr/bin/env -i HOME=/root PATH=/usr/sbin:/usr/bin:/sbin:/bin LANG=C.UTF-8 "$@"; }
-
-wanted="${packages[*]}"
-if [ "$(cat "$root/.segrefine-packages" 2>/dev/null)" != "$wanted" ]; then
-  log "apt-get install ${packages[*]}"
-  in_chroot apt-get update -q >/dev/null
-  in_chroot env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${packages[@]}" \
-    >"$root.apt.log" 2>&1 || { tail -30 "$root.apt.log" >&2; exit 1; }
-  in_chroot apt-get clean
-  echo "$wanted" >"$root/.segrefine-packages"
-  log "packages installed"
-fi
+source scripts/chroot_lib.sh
+chroot_create trixie
+chroot_bind_system
+chroot_install "${packages[@]}"
 [ "${1:-}" = "--setup-only" ] && { log "chroot ready"; exit 0; }
 
 # Copy the working tree (tracked and untracked, not ignored: no host build dirs) into the chroot.
@@ -94,5 +45,5 @@ in_chroot env SEGREFINE_JOBS="${SEGREFINE_JOBS:-2}" bash -c 'cd /src/segrefine \
 log "running ctest -R $test_regex"
 status=0
 in_chroot bash -c "cd /src/segrefine && ctest --test-dir build --output-on-failure -R '$test_regex'" || status=$?
-log "done (exit $status), total $(($(date +%s) - start)) s"
+log "done (exit $status)"
 exit $status
