@@ -44,13 +44,17 @@ def draw_automatic(layout, owner, name):
         column.prop(owner, name, text="")
 
 
+# Face attributes Blender keeps for itself (4.0+): smooth shading, and the material index (Source: Materials).
+BLENDER_FACE_ATTRIBUTES = ("sharp_face", "material_index")
+
+
 def usable_face_attributes(self, context, text):
     """The face attributes that can be a segmentation: INT (labels) and BOOLEAN (a region), not Blender's own."""
     mesh = _active_mesh(context)
     return [] if mesh is None else [
         (a.name, "%s face attribute" % a.data_type.capitalize()) for a in mesh.attributes
         if a.domain == 'FACE' and a.data_type in ('INT', 'BOOLEAN') and not a.name.startswith(".")
-        and text.lower() in a.name.lower()]
+        and a.name not in BLENDER_FACE_ATTRIBUTES and text.lower() in a.name.lower()]
 
 
 def usable_colour_attributes(self, context, text):

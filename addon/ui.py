@@ -27,15 +27,22 @@ def split_layout(layout):
     return layout
 
 
+def use_interface_font(context):
+    """Set blf's default font to the size of the interface's labels; returns the interface unit (UI_UNIT_X)."""
+    style = context.preferences.ui_styles[0]
+    points = getattr(style, "widget_label", style.widget).points  # widget_label until Blender 4.0
+    scale = context.preferences.system.ui_scale
+    if bpy.app.version < (4, 0, 0):
+        blf.size(0, points * scale, 72)
+    else:
+        blf.size(0, points * scale)
+    return 20 * scale
+
+
 def wrapped_label(layout, context, text, icon='NONE', indent=0):
     """`text` in as many lines as it needs to fit the region's width (Blender does not wrap labels); `indent`: the
     enclosing boxes."""
-    style = context.preferences.ui_styles[0].widget_label
-    unit = 20 * context.preferences.system.ui_scale
-    if bpy.app.version < (4, 0, 0):
-        blf.size(0, style.points * context.preferences.system.ui_scale, 72)
-    else:
-        blf.size(0, style.points * context.preferences.system.ui_scale)
+    unit = use_interface_font(context)
     width = context.region.width - (2.8 + indent + (icon != 'NONE')) * unit  # tabs, margins, boxes, icon
     lines = []
     for word in text.split():

@@ -17,13 +17,8 @@ SPLIT = 0.4  # UI_ITEM_PROP_SEP_DIVIDE
 
 class Metrics:
     def __init__(self, context):
-        self.unit = 20 * context.preferences.system.ui_scale  # UI_UNIT_X
-        style = context.preferences.ui_styles[0].widget_label
-        size = style.points * context.preferences.system.ui_scale
-        if bpy.app.version < (4, 0, 0):
-            blf.size(0, size, 72)
-        else:
-            blf.size(0, size)
+        from segrefine import ui
+        self.unit = ui.use_interface_font(context)  # UI_UNIT_X
 
     def text(self, text):
         return blf.dimensions(0, text)[0]

@@ -11,6 +11,9 @@ def test_attribute_pickers_list_usable_attributes_only(addon, scene):
     grid.data.attributes.new("weights", 'FLOAT', 'FACE')
     grid.data.attributes.new("point_ids", 'INT', 'POINT')
     grid.data.attributes.new(".hidden_ids", 'INT', 'FACE')
+    grid.data.polygons.foreach_set("use_smooth", [True] * len(grid.data.polygons))  # 4.0+: 'sharp_face'
+    grid.data.polygons.foreach_set("material_index", [0] * len(grid.data.polygons))  # 4.0+: 'material_index'
+
     grid.data.color_attributes.new("Col", 'BYTE_COLOR', 'CORNER')
     grid.data.color_attributes.new("paint", 'FLOAT_COLOR', 'POINT')
     grid.data.attributes.new("face_colour", 'FLOAT_COLOR', 'FACE')
