@@ -28,6 +28,9 @@ GROUP_PREFIX = "segrefine_"
 OUTPUT_TAG = "segrefine_source"  # on the curve object: its source object (a reference, not a name)
 MESH_TAG = "segrefine_mesh"  # on the curve object: which mesh the run refined (mesh_description)
 RESULTS_TAG = "segrefine_results"  # on the curve object: the run's results.summarise, as JSON
+# Output curves in a light blue; the live preview in magenta, apart from the selection's orange and the outputs.
+CURVE_COLOUR = (0.1, 0.5, 1.0)
+PREVIEW_COLOUR = (1.0, 0.15, 0.85)
 
 # Segmentation sources: identifier, label, description (the panel's enum).
 SEGMENTATION_SOURCES = (
@@ -402,9 +405,11 @@ def _remove_curve_object(curve_object):
             bpy.data.materials.remove(material)
 
 
-def mean_edge_length(mesh_arrays):
-    V, F = mesh_arrays.V, mesh_arrays.F
-    return float(np.mean(np.linalg.norm(V[F] - V[np.roll(F, 1, axis=1)], axis=2)))
+def curve_radius(mesh_arrays, thickness):
+    """The output curves' bevel radius: `thickness` percent of the refined mesh's bounding-box diagonal (object
+    space, as the curve points), so the curves look the same on any mesh's scale and resolution."""
+    V = mesh_arrays.V
+    return 0.01 * thickness * float(np.linalg.norm(V.max(axis=0) - V.min(axis=0)))
 
 
 def build_curve_data(name, curves, bevel_depth):
@@ -431,12 +436,20 @@ def set_curve_splines(curve, curves):
 
 
 def build_material(name, colour):
+    """A material that shows `colour` brightly: as the Solid viewport's material colour, and in Material Preview
+    and renders as the Principled BSDF's base colour plus the same emission (curves are thin: shading darkens
+    them)."""
     material = bpy.data.materials.new(name)
     material.diffuse_color = (*colour, 1.0)
+    material.roughness = 1.0
     material.use_nodes = True
     principled = material.node_tree.nodes.get("Principled BSDF")
     if principled is not None:
-        principled.inputs["Base Color"].default_value = (*colour, 1.0)
+        inputs = principled.inputs
+        inputs["Base Color"].default_value = (*colour, 1.0)
+        emission = inputs.get("Emission Color") or inputs.get("Emission")  # renamed in Blender 4.0
+        emission.default_value = (*colour, 1.0)
+        inputs["Emission Strength"].default_value = 1.0
     return material
 
 
@@ -473,7 +486,7 @@ def base_mesh_labels(obj, mesh_arrays, result):
     return polygon_labels, vertex_labels
 
 
-def write_outputs(obj, mesh_arrays, result, curve_thickness=0.15, summary=None, colour=(0.05, 0.25, 1.0)):
+def write_outputs(obj, mesh_arrays, result, curve_thickness=0.4, summary=None, colour=CURVE_COLOUR):
     """Replace `obj`'s earlier outputs with the outputs of `result` (pipeline.RefineResult) on `mesh_arrays` (the
     mesh that was refined: base or evaluated), keeping `summary` (results.summarise) on the curve object. All or
     nothing: if building fails half-way, what was built is removed again and the old outputs stay."""
@@ -482,7 +495,7 @@ def write_outputs(obj, mesh_arrays, result, curve_thickness=0.15, summary=None, 
     polygon_labels, vertex_labels = base_mesh_labels(obj, mesh_arrays, result)
     try:
         name = output_name(obj)
-        curve = build_curve_data(name, result.curves, curve_thickness * mean_edge_length(mesh_arrays))
+        curve = build_curve_data(name, result.curves, curve_radius(mesh_arrays, curve_thickness))
         created.append((bpy.data.curves, curve))
         material = build_material(name, colour)
         created.append((bpy.data.materials, material))

@@ -388,7 +388,7 @@ class SEGREFINE_OT_refine(bpy.types.Operator):
         gpu.state.line_width_set(3.0)
         gpu.state.depth_test_set('LESS_EQUAL')
         self._shader.bind()
-        self._shader.uniform_float("color", (1.0, 0.55, 0.0, 1.0))
+        self._shader.uniform_float("color", (*blender_io.PREVIEW_COLOUR, 1.0))
         self._batch.draw(self._shader)
         gpu.state.depth_test_set('NONE')
         gpu.state.line_width_set(1.0)

@@ -121,8 +121,9 @@ class SegrefineSettings(bpy.types.PropertyGroup):
                            **STATIC)
     keep_segments: BoolProperty(name="Keep Segments", description="Never let a segment vanish",
                                 default=_defaults["keep_segments"], **STATIC)
-    curve_thickness: FloatProperty(name="Thickness", description="Bevel radius of the output curves, as a "
-                                   "fraction of the mean edge length", default=0.15, min=0.0, soft_max=1.0, **STATIC)
+    curve_thickness: FloatProperty(name="Thickness", description="Bevel radius of the output curves, in percent "
+                                   "of the object's bounding-box diagonal (the same look at any scale or resolution)",
+                                   default=0.4, min=0.0, soft_max=2.0, subtype='PERCENTAGE', **STATIC)
     live_preview: BoolProperty(name="Live Preview", description="Draw the curves in the viewport while the flow "
                                "runs", default=True, **STATIC)
     auto_segments: IntProperty(name="Segments", description="Number of SDF clusters for Auto-segment", default=5,

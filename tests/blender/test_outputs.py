@@ -203,3 +203,27 @@ def test_auto_segment_writes_initial_attribute(addon, fake, grid):
     assert "segrefine_initial" in sphere.data.attributes
     assert bpy.context.scene.segrefine.attribute_name == "segrefine_initial"
     assert bpy.ops.segrefine.refine() == {'FINISHED'}
+
+
+@pytest.mark.parametrize("radius, subdivisions", [(1.0, 2), (50.0, 4)])
+def test_curves_look_the_same_at_any_scale_and_resolution(addon, fake, scene, radius, subdivisions):
+    sphere = sphere_object("Ball", subdivisions=subdivisions, radius=radius)
+    set_face_int_attribute(sphere, "parts", (polygon_centres(sphere)[:, 2] > 0).astype(np.int32))
+    scene.segrefine.segmentation_source, scene.segrefine.attribute_name = 'ATTRIBUTE', "parts"
+    assert bpy.ops.segrefine.refine() == {'FINISHED'}
+    curve = bpy.data.objects["Ball_segrefine"]
+    diagonal = Vector(sphere.dimensions).length
+    assert curve.data.bevel_depth == pytest.approx(0.004 * diagonal, rel=1e-3)  # 0.4 % of the diagonal
+    material = curve.data.materials[0]
+    colour = addon.blender_io.CURVE_COLOUR
+    assert tuple(material.diffuse_color)[:3] == pytest.approx(colour)
+    inputs = material.node_tree.nodes["Principled BSDF"].inputs
+    emission = inputs.get("Emission Color") or inputs.get("Emission")
+    assert tuple(emission.default_value)[:3] == pytest.approx(colour) and inputs["Emission Strength"].default_value > 0
+
+
+def test_the_preview_colour_stands_apart_from_the_selection_and_the_outputs(addon):
+    theme = bpy.context.preferences.themes[0].view_3d
+    preview = np.array(addon.blender_io.PREVIEW_COLOUR)
+    for other in (theme.object_active, theme.object_selected, theme.edge_select, addon.blender_io.CURVE_COLOUR):
+        assert np.abs(preview - np.array(other)[:3]).max() > 0.5, tuple(other)
