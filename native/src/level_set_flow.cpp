@@ -434,12 +434,15 @@ void LevelSetFlow::index_bands() {
 }
 
 void LevelSetFlow::share_interfaces() {
-  // The area terms' normal speed: the balloon nu g (Section 7.1) and the fidelity, which pushes each front back
-  // toward the input's boundary (grows the phase where the input had it, shrinks it elsewhere).
+  // The area terms' normal speed: the balloon nu g (Section 7.1) and the fidelity lambda g, which pushes each front
+  // back toward the input's boundary (grows the phase where the input had it, shrinks it elsewhere).
   const bool fidelity = constraints_.fidelity.size() != 0;
   auto rate = [&](int phase, int v) {
     double r = balloon_phase_[phase] ? options_.balloon * g_(v) : 0.0;
-    if (fidelity) r += constraints_.reference_phases(v) == phase ? constraints_.fidelity(v) : -constraints_.fidelity(v);
+    if (fidelity) {
+      const double f = constraints_.fidelity(v) * g_(v);
+      r += constraints_.reference_phases(v) == phase ? f : -f;
+    }
     return r;
   };
   for (auto& band : bands_) {

@@ -6,7 +6,7 @@ import numpy as np
 from test_refine_native import sphere  # noqa: F401  (fixture)
 
 
-def test_colour_criterion_with_point_colours(addon, sphere):
+def test_colour_criterion_with_point_colours(addon, sphere):  # noqa: F811 (the fixture)
     mesh = sphere.data
     co = np.empty(len(mesh.vertices) * 3, np.float32)
     mesh.vertices.foreach_get("co", co)
@@ -18,7 +18,7 @@ def test_colour_criterion_with_point_colours(addon, sphere):
     assert bpy.ops.segrefine.refine() == {'FINISHED'}
 
 
-def test_every_panel_option_reaches_the_core(addon, sphere):
+def test_every_panel_option_reaches_the_core(addon, sphere):  # noqa: F811 (the fixture)
     settings = bpy.context.scene.segrefine
     settings.scheme, settings.band_rings, settings.reinit_interval, settings.max_steps = 'EXPLICIT', 5, 10, 30
     settings.gamma, settings.balloon, settings.keep_segments = 2.0, 0.1, True

@@ -77,7 +77,8 @@ struct FlowConstraints {
   std::vector<char> free_vertices;
   int unconfined_phase = -1;
   // #V fidelity lambda of J (the L1 term to the input): phase p's front at vertex v moves toward the input's
-  // boundary with normal speed fidelity(v), growing p where reference_phases(v) == p and shrinking it elsewhere.
+  // boundary with normal speed fidelity(v) g(v), growing p where reference_phases(v) == p and shrinking it
+  // elsewhere. Weighted by g: inside a crease the crease holds the front (docs/design.md, "Refinement energy").
   Vector fidelity;
   IntVector reference_phases;
 };
