@@ -49,6 +49,13 @@ def default_options():
     return {name: defaults[name] for name in OPTION_SPECS}
 
 
+def canonical_spelling(value):
+    """An enum option's value as the add-on spells it: "semi-implicit" (the command line's) is "semi_implicit",
+    "color" is "colour"."""
+    value = str(value).lower().replace("-", "_")
+    return "colour" if value == "color" else value
+
+
 def validate_options(options):
     """A complete, checked copy of `options` (unknown names, wrong types and out-of-range values raise ValueError)."""
     checked = default_options()
@@ -71,12 +78,10 @@ def validate_options(options):
             if not math.isfinite(value):
                 raise ValueError("option %s must be finite, not %r" % (name, value))
         else:
-            value = str(value).lower().replace("-", "_")  # "semi-implicit" as the command line spells it
+            value = canonical_spelling(value)
         if low is not None and not (low <= value <= high):
             raise ValueError("option %s = %r is outside [%s, %s]" % (name, value, low, high))
         checked[name] = value
-    if checked["criterion"] == "color":
-        checked["criterion"] = "colour"
     if checked["criterion"] not in CRITERIA:
         raise ValueError("criterion must be one of %s, not %r" % ("|".join(CRITERIA), checked["criterion"]))
     if checked["scheme"] not in SCHEMES:

@@ -108,7 +108,8 @@ def test_cli_refines_named_object_and_reports(addon, sphere, tmp_path):
     bpy.ops.wm.open_mainfile(filepath=str(out_file))
     assert "Sphere_segrefine" in bpy.data.objects
     assert "segrefine_labels" in bpy.data.objects["Sphere"].data.attributes
-    bad = subprocess.run(blender_command(str(scene_file), "--python", cli, "--", "--object", "Nope"),
+    bad = subprocess.run(blender_command(str(scene_file), "--python", cli, "--", "--object", "Nope", "--report",
+                                         str(report_file)),
                          capture_output=True, text=True, timeout=300)
     assert bad.returncode == 2 and "no object named 'Nope'" in bad.stderr
 
