@@ -6,7 +6,8 @@
 Per row DIR gets <name>.seg, <name>.curves.obj and <name>.report.json (the core's report, the row's inputs, wall
 seconds and, with references, the mean Princeton scores), or <name>.failed.json with the reason; then
 DIR/summary.csv. Rows complete from an earlier run with the same inputs are skipped, and so are rows that failed
-with the same inputs unless --retry-failed. Exit status: 0 every row done, 1 some failed, 2 bad arguments.
+with the same inputs unless --retry-failed. Exit status: 0 every row done, 1 some failed, 2 bad
+arguments or an unreachable scheduler.
 """
 import argparse
 import contextlib
@@ -62,13 +63,20 @@ def plan(rows, out_dir, retry_failed):
     return earlier, pending
 
 
+class ClusterError(RuntimeError):
+    """The scheduler given cannot be reached."""
+
+
 def cluster_client(args, stack):
     """A dask.distributed Client on --scheduler, or on a LocalCluster of --workers single-threaded processes (the
     core releases the GIL, but one thread per process keeps a crash or memory blow-up to one row)."""
     import dask
     from distributed import Client, LocalCluster
     if args.scheduler:
-        return stack.enter_context(Client(args.scheduler, timeout="30s"))
+        try:
+            return stack.enter_context(Client(args.scheduler, timeout="30s"))
+        except (OSError, ValueError) as e:
+            raise ClusterError(f"cannot connect to the scheduler {args.scheduler}: {e}") from None
     dask.config.set({"distributed.scheduler.allowed-failures": args.retries})
     cluster = stack.enter_context(LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True,
                                                dashboard_address=None, silence_logs=logging.ERROR))
@@ -131,7 +139,11 @@ def main(argv=None):
         outcomes[i] = outcome
 
     if pending:
-        run(rows, pending, out_dir, args, record)
+        try:
+            run(rows, pending, out_dir, args, record)
+        except ClusterError as e:
+            print(f"segrefine.batch: {e}", file=sys.stderr)
+            return 2
     remove_temporaries(out_dir)
     entries = [summary_row(row, outcomes[i], i in resumed) for i, row in enumerate(rows)]
     write_summary(out_dir / "summary.csv", entries)
