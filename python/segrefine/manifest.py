@@ -48,10 +48,12 @@ def read_manifest(path, base_options=None):
     Raises ManifestError for unknown columns, missing cells or files, bad option values and duplicate names."""
     path = Path(path)
     try:
-        with open(path, newline="") as f:
+        with open(path, newline="", encoding="utf-8-sig") as f:  # -sig: a spreadsheet's byte-order mark
             text = f.read()
     except OSError as e:
         raise ManifestError(f"{path}: cannot read the manifest ({e.strerror})") from None
+    except UnicodeDecodeError:
+        raise ManifestError(f"{path}: the manifest is not UTF-8 text") from None
     reader = csv.DictReader(text.splitlines())
     columns = reader.fieldnames or []
     unknown = [c for c in columns if c not in (*PATH_COLUMNS, "name", *SCHEMA)]

@@ -106,6 +106,19 @@ def test_bad_manifests_are_refused_naming_the_line(tmp_path, header, cells, mess
     assert not (tmp_path / "out" / "summary.csv").exists()
 
 
+def test_manifest_encodings(tmp_path):
+    write_dataset(tmp_path, 1)
+    excel, binary = tmp_path / "excel.csv", tmp_path / "binary.csv"
+    # A spreadsheet's byte-order mark and CRLF lines: the header is read (the error is the row's bad cell).
+    excel.write_bytes(b"\xef\xbb\xbfmesh,labels,max_steps\r\nblob0.off,blob0.seg,x\r\n")
+    result = run_batch(excel, "--out", tmp_path / "out")
+    assert result.returncode == 2
+    assert result.stderr == f"segrefine.batch: {excel}:2: max_steps must be an integer, got 'x'\n"
+    binary.write_bytes(b"mesh,labels\n\xff\xfe\n")
+    result = run_batch(binary, "--out", tmp_path / "out")
+    assert result.returncode == 2 and result.stderr == f"segrefine.batch: {binary}: the manifest is not UTF-8 text\n"
+
+
 def test_bad_flag_values_are_refused():
     result = run_batch("m.csv", "--out", "o", "--band-rings", "wide")
     assert result.returncode == 2 and "band_rings must be an integer, got 'wide'" in result.stderr
