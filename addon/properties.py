@@ -38,7 +38,7 @@ def automatic_checkbox(name, automatic, manual):
 
 def draw_automatic(layout, owner, name):
     """`name` under its own label: an "Automatic" checkbox, and the value's field when it is not automatic."""
-    column = layout.column(heading=owner.bl_rna.properties[name].name)
+    column = layout.column(heading=SegrefineSettings.__annotations__[name].keywords["name"])
     column.prop(owner, name + "_automatic")
     if not getattr(owner, name + "_automatic"):
         column.prop(owner, name, text="")

@@ -46,19 +46,19 @@ def summarise(report, labels_before, labels_after, names=None, mesh="", keep_seg
         "length_after": float(report.get("curve_length", 0.0)),
         "converged": converged, "steps": int(report.get("steps", 0)), "ended": ended, "advice": advice,
         "seconds": float(report.get("wall_seconds", 0.0)), "mesh": mesh,
-        "loose_vertices": int(report.get("loose_vertices", 0)),
+        "loose_vertices": int(report.get("loose_vertices", 0)), "keep_segments": bool(keep_segments),
     }
     for kind in TOPOLOGY_EVENTS:
         summary[kind] = named(e["label"] for e in report.get("events", ()) if e.get("kind") == kind)
-    summary["warnings"] = _warnings(summary, keep_segments)
+    summary["warnings"] = _warnings(summary)
     return summary
 
 
-def _warnings(summary, keep_segments):
+def _warnings(summary):
     warnings = []
     if summary["advice"]:
         warnings.append("%s: %s" % (summary["ended"], summary["advice"]))
-    if summary["vanished"] and not keep_segments:
+    if summary["vanished"] and not summary["keep_segments"]:
         warnings.append("segment%s %s vanished (turn on Keep Segments to keep every segment)"
                         % ("s" if len(summary["vanished"]) > 1 else "", ", ".join(summary["vanished"])))
     if summary["loose_vertices"]:
@@ -67,17 +67,22 @@ def _warnings(summary, keep_segments):
 
 
 def rows(summary):
-    """The results box: (text, icon) rows."""
+    """The results box: (text, icon) rows, what to do included."""
     out = [("Segments: %d \u2192 %d" % (summary["segments_before"], summary["segments_after"]), 'NONE')]
     for kind in TOPOLOGY_EVENTS:
         if summary[kind]:
             out.append(("%s: %s" % (kind.capitalize(), ", ".join(summary[kind])),
                         'ERROR' if kind == "vanished" else 'NONE'))
+    if summary["vanished"] and not summary["keep_segments"]:
+        out.append(("Flow \u203a Keep All keeps every segment", 'INFO'))
     out.append(("Boundary: %.4g \u2192 %.4g" % (summary["length_before"], summary["length_after"]), 'NONE'))
-    out.append((summary["ended"], 'CHECKMARK' if summary["converged"] else 'ERROR'))
-    out.append(("Time: %.1f s" % summary["seconds"], 'NONE'))
-    out.append(("Mesh: " + summary["mesh"], 'NONE'))
-    out.append(("Lengths in world space", 'NONE'))
+    out.append(("%s, %.3g s" % (summary["ended"], summary["seconds"]),
+                'CHECKMARK' if summary["converged"] else 'ERROR'))
+    if summary["advice"]:
+        out.append((summary["advice"], 'INFO'))
+    out.append(("Mesh: %s, lengths in world space" % summary["mesh"], 'NONE'))
+    if summary["loose_vertices"]:
+        out.append(("%d loose vertices left out" % summary["loose_vertices"], 'INFO'))
     return out
 
 

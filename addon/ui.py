@@ -159,8 +159,6 @@ class SEGREFINE_PT_results(SegrefineSubPanel, bpy.types.Panel):
         box = self.layout.box()
         for text, icon in results.rows(summary):
             wrapped_label(box, context, text, icon, indent=1)
-        for warning in summary["warnings"]:
-            wrapped_label(box, context, warning, 'ERROR', indent=1)
 
 
 class SEGREFINE_PT_flow(SegrefineSubPanel, bpy.types.Panel):

@@ -19,9 +19,7 @@ dev=$(in_chroot dpkg-query -W -f '${Package}\n' | grep -E -- '-dev$' || true)
 [ -z "$dev" ] || { echo "bare_bookworm.sh: development packages in $root: $dev" >&2; exit 1; }
 
 package=/opt/segrefine
-rm -rf "$root$package"
-mkdir -p "$root$package"
-unzip -q "$zip" -d "$root$package"
+chroot_unpack "$zip" $package
 cp tests/release/bare_refine.py "$root/opt/"
 libraries=$(in_chroot sh -c "ldd $package/_segrefine*.so")
 echo "$libraries"

@@ -1,5 +1,5 @@
 # Sourced by the scripts that run things in a Debian chroot kept under /var/cache/segrefine (trixie.sh,
-# bare_bookworm.sh), after they set root (the chroot dir). Mounts made by chroot_bind_system are undone when the
+# bare_bookworm.sh, old_glibc.sh), after they set root (the chroot dir). Mounts made by chroot_bind_system are undone when the
 # script exits.
 [ "$(id -u)" -eq 0 ] || { echo "$(basename "$0"): needs root (debootstrap, chroot, mount)" >&2; exit 2; }
 chroot_started=$(date +%s)
@@ -49,6 +49,12 @@ chroot_bind_system() {  # /proc, /dev, /sys and the host's DNS, for apt and the 
   chroot_bind /sys
   cp -L /etc/resolv.conf "$root/etc/resolv.conf" 2>/dev/null || true
   [ -e "$root/etc/mtab" ] || ln -s /proc/self/mounts "$root/etc/mtab"
+}
+
+chroot_unpack() {  # chroot_unpack ZIP DIR: the files of ZIP, and nothing else, in $root/DIR
+  rm -rf "$root$2"
+  mkdir -p "$root$2"
+  unzip -q "$1" -d "$root$2"
 }
 
 in_chroot() { chroot "$root" /usr/bin/env -i HOME=/root PATH=/usr/sbin:/usr/bin:/sbin:/bin LANG=C.UTF-8 "$@"; }

@@ -5,8 +5,9 @@
 # "The release module"); this script checks what that promises (glibc symbol versions within Blender 4.2's 2.28, no
 # libstdc++ dependency), bundles the libraries outside glibc and the GCC runtime (libgmp.so.10) next to the module,
 # sets blender_version_max to 5.1.0 (the builds with Python 3.11 end at 5.0), has the trixie chroot's Blender 4.3.2
-# validate the package (`blender --command extension validate`; it cannot load a 3.11 module) and runs the module
-# in a bare bookworm chroot (scripts/bare_bookworm.sh). Needs root for the chroots.
+# validate the package (`blender --command extension validate`; it cannot load a 3.11 module), runs the module in a
+# bare bookworm chroot (scripts/bare_bookworm.sh) and links it on bullseye's older glibc (scripts/old_glibc.sh).
+# Needs root for the chroots.
 # Environment: SEGREFINE_RELEASE_BUILD_DIR (default build-release), SEGREFINE_JOBS (ninja -j, default 2),
 # SEGREFINE_TRIXIE (as in scripts/trixie.sh).
 set -euo pipefail
@@ -24,9 +25,10 @@ py=$(stage_package "$build" "$stage")
 [ "$py" = 3.11 ] || fail "the module is built for Python $py; the official Blender 4.2 to 5.0 run 3.11"
 module=$(echo "$stage"/_segrefine*.so)
 
-glibc=$(objdump -T "$module" | grep -o 'GLIBC_[0-9.]*' | sed 's/GLIBC_//' | sort -uV | tail -1)
+symbols=$(objdump -T "$module")
+glibc=$(grep -o 'GLIBC_[0-9.]*' <<<"$symbols" | sed 's/GLIBC_//' | sort -uV | tail -1)
 [ "$(printf '%s\n' "$glibc" 2.28 | sort -V | tail -1)" = 2.28 ] || fail "the module needs glibc $glibc (> 2.28)"
-! objdump -T "$module" | grep -qE 'GLIBCXX_|CXXABI_' || fail "the module needs the system's libstdc++"
+! grep -qE 'GLIBCXX_|CXXABI_' <<<"$symbols" || fail "the module needs the system's libstdc++"
 ldd "$module" | awk '$2 == "=>" {print $1, $3}' | while read -r name path; do
   case $name in
     libc.so.* | libm.so.* | libpthread.so.* | libdl.so.* | librt.so.* | libgcc_s.so.*) ;;
@@ -41,7 +43,7 @@ rm -f "dist/$name"
 (cd "$stage" && zip -qr - .) >"dist/$name"
 rm -rf "$stage"
 echo "release.sh: dist/$name ($(du -k "dist/$name" | cut -f1) KiB; glibc up to $glibc; bundled:" \
-  "$(unzip -Z1 "dist/$name" | grep '\.so\.' | tr '\n' ' '))"
+  "$(unzip -Z1 "dist/$name" | grep '\.so\.' | paste -sd ' '))"
 
 root=${SEGREFINE_TRIXIE:-/var/cache/segrefine/trixie}
 scripts/trixie.sh --setup-only >/dev/null
@@ -49,3 +51,4 @@ cp "dist/$name" "$root/tmp/"
 scripts/trixie.sh -- blender --command extension validate "/tmp/$name"
 rm -f "$root/tmp/$name"
 scripts/bare_bookworm.sh "dist/$name"
+scripts/old_glibc.sh "dist/$name"

@@ -32,7 +32,8 @@ def test_results_name_the_vanished_segment(addon, painted, capfd):
     assert summary["seconds"] > 0 and summary["mesh"] == "evaluated mesh (no modifiers)"
     assert summary["warnings"] == ["segment Button vanished (turn on Keep Segments to keep every segment)"]
     rows = [text for text, _ in addon.results.rows(summary)]
-    assert rows[:2] == ["Segments: 3 \u2192 2", "Vanished: Button"] and rows[3].startswith("Converged in")
+    assert rows[:3] == ["Segments: 3 \u2192 2", "Vanished: Button", "Flow \u203a Keep All keeps every segment"]
+    assert rows[4].startswith("Converged in") and rows[4].endswith(" s")
     out = capfd.readouterr()
     assert "segment Button vanished" in out.out + out.err
 

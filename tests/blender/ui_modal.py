@@ -20,7 +20,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import layout_check  # noqa: E402
 from helpers import snapshot  # noqa: E402
-from ui_runner import fail, log, run, segrefine, view3d  # noqa: E402
+from ui_runner import fail, log, run, save_screenshot, segrefine, show_segrefine_tab, view3d  # noqa: E402
 
 arguments = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
 screenshot_path = arguments[arguments.index("--screenshot") + 1] if "--screenshot" in arguments else None
@@ -171,7 +171,9 @@ def steps():
 
     # 5. The panel, for the README.
     if screenshot_path:
-        yield from panel_screenshot(window, area)
+        yield from show_segrefine_tab(window, area)
+        sidebar = next(region for region in area.regions if region.type == 'UI')
+        yield from save_screenshot(window, area, screenshot_path, sidebar, height=330)
 
 
 def click(window, area, region, operator, state):
@@ -259,45 +261,6 @@ def check_layout(window, area, panels):
         fail("cut off at the sidebar's width of %d px: %s" % (sidebar.width, sorted(cut)))
     log("no text of %d panels is cut off at the sidebar's width of %d px"
         % (len(panels), sidebar.width))
-
-
-def panel_screenshot(window, area):
-    sidebar = next(region for region in area.regions if region.type == 'UI')
-    try:
-        sidebar.active_panel_category = "segrefine"  # Blender 4.1+
-    except (AttributeError, TypeError, ValueError):
-        # Older: click the tab. Tabs stack from the top of the sidebar's right edge: Item, Tool, View, segrefine
-        # (factory settings, UI scale 1: the fourth tab's middle is about 172 px below the top).
-        x, y = sidebar.x + sidebar.width - 10, sidebar.y + sidebar.height - 172
-        window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x, y=y)
-        yield 0.3
-        window.event_simulate(type='LEFTMOUSE', value='PRESS', x=x, y=y)
-        window.event_simulate(type='LEFTMOUSE', value='RELEASE', x=x, y=y)
-        window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x - 100, y=y)
-    for region in area.regions:
-        region.tag_redraw()
-    yield 0.5
-    path = os.path.abspath(screenshot_path)
-    os.makedirs(os.path.dirname(path), exist_ok=True)
-    full = path + ".full.png"
-    with bpy.context.temp_override(window=window, area=area):
-        bpy.ops.screen.screenshot(filepath=full)
-    yield 0.2
-    image = bpy.data.images.load(full)
-    width, height = image.size
-    pixels = np.empty(width * height * image.channels, np.float32)
-    image.pixels.foreach_get(pixels)
-    pixels = pixels.reshape(height, width, image.channels)
-    x0, y0 = sidebar.x, sidebar.y  # window-relative, as the screenshot
-    top = y0 + sidebar.height
-    crop = pixels[max(y0, top - 330):top, x0:x0 + sidebar.width]  # the panel, not the empty region below it
-    panel = bpy.data.images.new("panel", crop.shape[1], crop.shape[0], alpha=True)
-    panel.pixels.foreach_set(crop.ravel())
-    panel.filepath_raw = path
-    panel.file_format = 'PNG'
-    panel.save()
-    os.remove(full)
-    log("saved the sidebar panel (%d x %d) to %s" % (crop.shape[1], crop.shape[0], path))
 
 
 def setup():
