@@ -20,7 +20,7 @@ SCHEMES = ("semi_implicit", "explicit")
 OPTION_SPECS = {
     "criterion": (str, None, None),
     "scheme": (str, None, None),
-    "band_rings": (int, 1, 100),
+    "band_rings": (int, 3, 100),  # the core needs three rings
     "reinit_interval": (int, 1, 10000),
     "max_steps": (int, -1, 1000000),  # -1 = the core's automatic cap (a safety net), 0 = no flow
     "gamma": (float, 0.0, math.inf),

@@ -46,3 +46,15 @@ def test_panel_defaults_are_the_core_defaults(addon, scene):
         assert getattr(settings, name) == core[name], name
     assert settings.criterion.lower() == core["criterion"] and settings.scheme.lower() == core["scheme"]
 
+
+
+def test_panel_limits_are_within_the_core_limits(addon, scene):
+    """A value the panel accepts is one the core accepts (its options_schema() limits)."""
+    schema = {option["name"]: option for option in addon.native.get().options_schema()}
+    for name, (kind, low, high) in addon.pipeline.OPTION_SPECS.items():
+        if kind is int:
+            prop = scene.segrefine.bl_rna.properties[name]
+            if schema[name]["automatic"] is not None:  # max_steps: -1 = automatic, else at least the minimum
+                assert prop.hard_min == schema[name]["automatic"], name
+            else:
+                assert prop.hard_min >= schema[name]["min"], name
