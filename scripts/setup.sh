@@ -4,7 +4,7 @@ set -euo pipefail
 packages=(
   blender pybind11-dev libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev
   python3-numpy python3-scipy python3-pytest python3-matplotlib python3-dask python3-distributed python3-tqdm
-  libgtest-dev libgmock-dev libbenchmark-dev cmake ninja-build g++ xvfb xauth debootstrap libgl1-mesa-dri
+  libgtest-dev libgmock-dev libbenchmark-dev cmake ninja-build g++ xvfb xauth debootstrap libgl1-mesa-dri zip unzip
   clang-14 libclang-rt-14-dev libfuzzer-14-dev
   libcli11-dev nlohmann-json3-dev pyflakes3
 )
