@@ -73,7 +73,6 @@ add_custom_target(python_stage ALL
   DEPENDS _segrefine
   COMMENT "Staging the segrefine Python package in ${SEGREFINE_PYTHON_STAGE}")
 
-
 # Command-line tools.
 file(GLOB SEGREFINE_TOOLS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/native/tools/*.cpp)
 if(SEGREFINE_TOOLS)
