@@ -26,8 +26,9 @@ add_test(NAME blender_tests
 set_tests_properties(blender_tests PROPERTIES
   ENVIRONMENT "SEGREFINE_ADDON_PATH=${PROJECT_BINARY_DIR}/addon;SEGREFINE_BUILD=${PROJECT_BINARY_DIR}")
 
-# Tier 3b: the modal run in Blender's real interface under Xvfb (progress, live preview, Esc, undo) and a screenshot
-# of the sidebar panel (copy it to docs/img/panel.png to update the README's picture).
+# Tier 3b: the modal run in Blender's real interface under Xvfb (progress, live preview, Esc, undo, no text cut off,
+# results, redo, Auto-segment's Esc) and a screenshot of the sidebar panel; docs/img's pictures of the add-on come
+# from tests/blender/ui_screenshots.py (docs/addon.md, "Pictures").
 find_program(SEGREFINE_XVFB_RUN xvfb-run)
 if(SEGREFINE_XVFB_RUN)
   add_test(NAME blender_ui_tests

@@ -91,7 +91,7 @@ def steps():
     for r in area.regions:
         r.tag_redraw()
     yield 0.5
-    yield from save_screenshot(window, area, os.path.join(OUT, "results.png"), sidebar, height=500)
+    yield from save_screenshot(window, area, os.path.join(OUT, "results.png"), sidebar)
     # The redo panel ("Adjust Last Operation") opened by a click on its header, bottom left.
     hud = next(r for r in area.regions if r.type == 'HUD')
     x, y = hud.x + 40, hud.y + hud.height - 12
