@@ -43,6 +43,11 @@ V, F = icosphere(3)
 labels = (V[F].mean(axis=1) @ np.array([0.3, 0.2, 1.0]) > 0.1).astype(np.int32)
 out = _segrefine.refine(V, F, labels, max_steps=200)
 refined, curves, report = out["face_labels"], out["curves"], out["report"]
+try:  # a C++ exception crosses the module's own libstdc++ and the system's unwinder to Python
+    _segrefine.refine(V, F, labels[:-1])
+    raised = False
+except ValueError:
+    raised = True
 radii = np.concatenate([np.linalg.norm(c["points"], axis=1) for c in curves]) if curves else np.empty(0)
 checks = {
     "labels keep their shape and values": refined.shape == labels.shape and set(np.unique(refined)) == {0, 1},
@@ -50,6 +55,7 @@ checks = {
     "curve points on the surface": radii.size > 0 and bool(np.all((radii > 0.95) & (radii < 1.0 + 1e-9))),
     "steps were taken": report["steps"] > 0,
     "the energy (boundary length) went down": report["energy_after"] < report["energy_before"],
+    "too few labels raise ValueError": raised,
 }
 print("bare_refine: %s from %s, %d vertices, %d faces, %d steps (%s), curve of %d points" % (
     _segrefine.__name__, _segrefine.__file__, len(V), len(F), report["steps"], report["reason"], radii.size))
