@@ -11,6 +11,7 @@ the evaluated surface nearest to its centre, each base vertex that of the neares
 Outputs of a run on object OBJ (all new data; earlier outputs of OBJ are replaced):
 - curve object and curve data "OBJ_segrefine" (one POLY spline per boundary curve, object-space points, parented to
   OBJ with an identity parent inverse so it follows OBJ's transform), with a bevel and the material "OBJ_segrefine";
+  it refers to OBJ by reference (OUTPUT_TAG), so renaming OBJ keeps it OBJ's, and keeps the run's results;
 - vertex groups "segrefine_<label>" on OBJ, one per refined segment (weight 1);
 - the INT face attribute "segrefine_labels" on OBJ's mesh (refined label of each polygon).
 Nothing else of the scene changes: active object, selection, active vertex group and attribute are kept.

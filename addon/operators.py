@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""Operators: `segrefine.refine` (modal in the UI, synchronous in background mode) and `segrefine.auto_segment`.
+"""Operators: `segrefine.refine` and `segrefine.auto_segment` (both modal in the UI, the core's work in a thread;
+synchronous in background mode) and `segrefine.select_problems`.
 
 Operator -> settings dict -> plain functions (`prepare`, `refine_objects`, `write_all`): the same path serves the
 panel, `bpy.ops.segrefine.refine()` from scripts and cli.py. Outputs are written only after every object's run has
