@@ -6,7 +6,7 @@
 
 A peanut-shaped mesh in two materials split along a wavy line off its waist, with a small third patch (it
 vanishes), refined from the panel's button with the Materials source:
-- panel.png: the sidebar before the run;
+- panel.png: the sidebar before the run, the Flow sub-panel open;
 - results.png: the sidebar after it, with the Results box;
 - finished_run.png: the viewport after it, the refined curve (blue) at the waist's crease across the material
   boundary it started from.
@@ -76,7 +76,17 @@ def steps():
         bpy.ops.view3d.view_selected()
     yield 0.5
     sidebar = next(r for r in area.regions if r.type == 'UI')
-    yield from save_screenshot(window, area, os.path.join(OUT, "panel.png"), sidebar, height=380)
+    # Open the Flow sub-panel: a click on its header (the third one, about 313 px below the sidebar's top).
+    x, y = sidebar.x + 60, sidebar.y + sidebar.height - 313
+    window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x, y=y)
+    yield 0.2
+    window.event_simulate(type='LEFTMOUSE', value='PRESS', x=x, y=y)
+    window.event_simulate(type='LEFTMOUSE', value='RELEASE', x=x, y=y)
+    window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x - 400, y=y)
+    for _ in range(3):  # the opening animation: the headers below move down over a few redraws
+        sidebar.tag_redraw()
+        yield 0.5
+    yield from save_screenshot(window, area, os.path.join(OUT, "panel.png"), sidebar)
 
     with bpy.context.temp_override(window=window, area=area, region=region):
         bpy.ops.segrefine.refine('INVOKE_DEFAULT', True)
