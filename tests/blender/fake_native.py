@@ -4,8 +4,6 @@ the labels and returns one open 2-point curve along every mesh edge between two 
 surface). It tests the add-on's input and output layers independently of the flow. It has no refine_defaults(), so
 the add-on falls back to pipeline.DEFAULTS_WITHOUT_CORE, and it records the flow options it is given without giving
 them defaults of its own."""
-import time
-
 import numpy as np
 
 
@@ -19,7 +17,7 @@ calls = []
 
 
 def refine(V, F, face_labels, *, criterion="concavity", vertex_colours=None, corner_colours=None, progress=None,
-           delay=0.0, **options):
+           **options):
     V = np.asarray(V)
     F = np.asarray(F)
     face_labels = np.asarray(face_labels)
@@ -58,8 +56,6 @@ def refine(V, F, face_labels, *, criterion="concavity", vertex_colours=None, cor
         if progress is not None and progress(step / steps, curves[: max(1, len(curves) * (step + 1) // steps)]) \
                 is False:
             raise Cancelled("cancelled")
-        if delay:
-            time.sleep(delay)
     vertex_labels = np.full(len(V), -1, np.int32)
     vertex_labels[F[:, 0]] = labels
     vertex_labels[F[:, 1]] = labels

@@ -2,12 +2,14 @@
 """The modal run in Blender's real interface (under Xvfb):
 
     xvfb-run -a -s "-screen 0 1280x800x24" blender --factory-startup -noaudio --enable-event-simulate \
-        --python tests/blender/ui_modal.py -- [--screenshot docs/img/panel.png]
+        --python tests/blender/ui_modal.py -- [--screenshot build/panel.png]
 
-Checks: progress advances, the live preview updates while the flow runs, Esc cancels and leaves the scene exactly as
-before, a finished run can be undone with ed.undo. Saves a screenshot of the sidebar panel. Exits 0 on success, 1 on
-a failed check (printing which). SEGREFINE_UI_FAKE=1 uses the stand-in core (fake_native.py) instead of the compiled
-one. Env SEGREFINE_ADDON_PATH: the staged add-on (build/addon).
+Checks, with the compiled core: progress advances, the live preview updates while the flow runs, Esc cancels and
+leaves the scene exactly as before; no text of the panels is cut off at the sidebar's width (layout_check.py); a
+finished run names its vanished segment in the results and can be undone with ed.undo; the redo panel offers the
+artist's options and a redo with Keep Segments keeps every segment; Esc cancels Auto-segment leaving the scene and
+the settings unchanged. Saves a screenshot of the sidebar panel. Exits 0 on success, 1 on a failed check (printing
+which). Env SEGREFINE_ADDON_PATH: the staged add-on (build/addon).
 """
 import os
 import sys
@@ -264,11 +266,6 @@ def check_layout(window, area, panels):
 
 
 def setup():
-    if os.environ.get("SEGREFINE_UI_FAKE"):
-        import fake_native
-        original = fake_native.refine
-        fake_native.refine = lambda *a, **k: original(*a, **dict(k, delay=0.4))
-        segrefine.native.set_module(fake_native)
     log("Blender %s, Python %s, core: %s" % (bpy.app.version_string, sys.version.split()[0],
                                              segrefine.native.describe()))
 
