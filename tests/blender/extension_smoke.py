@@ -33,6 +33,8 @@ bm.to_mesh(mesh)
 bm.free()
 obj = bpy.data.objects.new("Probe", mesh)
 bpy.context.scene.collection.objects.link(obj)
+for other in bpy.context.scene.objects:  # the operator acts on the selected meshes: the probe only
+    other.select_set(other is obj)
 bpy.context.view_layer.objects.active = obj
 centres = np.empty(len(mesh.polygons) * 3, np.float32)
 mesh.polygons.foreach_get("center", centres)
