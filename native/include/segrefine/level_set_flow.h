@@ -9,11 +9,11 @@
 // at each reinitialisation and, in the explicit weak scheme, a's steps (FlowOptions::evolve_interfaces_once).
 #pragma once
 
-#include <array>
+#include <memory>
 #include <vector>
 
-#include "segrefine/krylov.h"
 #include "segrefine/fast_marching.h"
+#include "segrefine/flow_band.h"
 #include "segrefine/operators.h"
 
 namespace segrefine {
@@ -83,6 +83,10 @@ struct FlowConstraints {
   IntVector reference_phases;
 };
 
+class FlowScheme;
+
+// The bands, their reinitialisation and the projection (flow_bands.cpp), the time step and the dispatch to the
+// scheme (level_set_flow.cpp); the schemes behind FlowScheme (flow_scheme.h) evolve phi within a band.
 class LevelSetFlow {
  public:
   // ---- construction
@@ -94,6 +98,7 @@ class LevelSetFlow {
   LevelSetFlow(const Vertices& V, const Faces& F, const DifferentialOperators& ops, const Vector& g,
                const IntVector& vertex_phases, int num_phases, const FlowOptions& options,
                std::vector<char> balloon_phase = {}, FlowConstraints constraints = {});
+  ~LevelSetFlow();
 
   // ---- methods
   // Resets phi to signed distances, seeded exactly from the zero crossings (DESIGN.md note 7), so the curves do not
@@ -120,7 +125,7 @@ class LevelSetFlow {
   const std::vector<int>& band_vertices() const { return band_vertices_; }
   int band_size() const { return static_cast<int>(band_vertices_.size()); }
   // Vertices slowed by selective mass scaling in the explicit scheme (their steady state is unchanged).
-  int mass_scaled_vertices() const { return mass_scaled_; }
+  int mass_scaled_vertices() const;
   // Rows (band vertices) the next step evolves, over all phases, and rows it takes from a lower phase's step
   // instead (FlowOptions::evolve_interfaces_once).
   int evolved_rows() const;
@@ -129,9 +134,9 @@ class LevelSetFlow {
   int band_rebuilds() const { return rebuilds_; }
   double time_step() const { return dt_; }
   // Most Krylov iterations any semi-implicit solve needed so far.
-  int solver_iterations() const { return last_solver_iterations_; }
+  int solver_iterations() const;
   // Semi-implicit steps that had to be split into substeps.
-  int solver_retries() const { return solver_retries_; }
+  int solver_retries() const;
   double mean_edge_length() const { return mean_edge_; }
   // CPU seconds for one bare pass of the band operators (the flux then the divergence, one sparse product each per
   // phase over the rows and faces a step evolves, into the step's own buffers), the yardstick a step's cost is
@@ -140,52 +145,21 @@ class LevelSetFlow {
   double bare_product_seconds(int repeats) const;
 
  private:
-  struct Band {
-    int phase = 0;
-    std::vector<int> vertices;  // BFS order from the boundary: depth never decreases
-    std::vector<int> depth;
-    int gradient_rows = 0;  // vertices[0, gradient_rows) are within band_rings: Paper mode evaluates W_grad there
-    int updated_rows = 0;   // vertices[0, updated_rows) are within band_rings - 2: phi evolves there
-    // Paper: G = the paper's W_grad rows (|grad phi| at the updated rows and the flux points), divergence = W_div
-    // of Eq. 10, flux_g = g at the flux points, all in local indices.
-    SparseMatrix G, divergence;
-    // Weak: the P1 faces around the updated rows (flux points): mesh face, corners (local indices), P1 stiffness
-    // A_f grad B_i . grad B_j (6 per face: 00 01 02 11 12 22), area and mean g; faces around evolved rows first.
-    std::vector<int> face_ids;
-    std::vector<std::array<int, 3>> face_corners;
-    std::vector<double> face_stiffness;
-    Vector face_area, flux_g;
-    Vector inverse_lumped, inverse_mass;  // per updated row: 1 / lumped area, 1 / (mass-scaled) lumped area
-    // Semi-implicit weak: the face gradients and -M^-1 P^T diag(area) as matrices.
-    SparseMatrix flux;
-    // Rows the step evolves, faces it reads, and the normal speed per updated row of the area terms (nu g of the
-    // balloon plus the fidelity). In the explicit weak scheme a row where only this phase and a lower one meet is
-    // evolved by the lower one alone (`mirrored`), and a held row (FlowConstraints) is not evolved.
-    std::vector<int> evolved;
-    int active_faces = 0;
-    Vector balloon_rate;
-    struct Mirror {
-      int row, band, local;  // phi(row) = -bands_[band].phi(local) after every step
-    };
-    std::vector<Mirror> mirrored;
-    // Per-step buffers, reused so that a step allocates nothing.
-    struct Work {
-      Vector grad, face_q, point_weight, weight, norm, div, update, full, rhs, inverse_diagonal, scale;
-      KrylovWorkspace solver;
-    };
-    mutable Work work;
-    Vector phi;
-  };
-
-  void build_band(Band& band, const std::vector<int>& seeds);
-  void share_interfaces();
-  void evolve(Band& band);
-  void explicit_weak_step(Band& band);
-  void vertex_norms(const Band& band, const Vector& face_q, Vector& accumulator, Vector& norm) const;
-  void assemble_weak_operators(const Band& band, SparseMatrix& flux, SparseMatrix& divergence) const;
-  bool advance(Band& band, double dt);
-  void project();
+  using Band = FlowBand;
+  // flow_bands.cpp
+  void crossing_faces(std::vector<std::vector<int>>& crossing) const;
+  std::vector<std::vector<std::pair<int, double>>> corner_values(const std::vector<std::vector<int>>& crossing) const;
+  bool rebuild_moved_bands(const std::vector<std::vector<int>>& crossing,
+                           const std::vector<std::vector<std::pair<int, double>>>& corner_values);
+  void redistance(Band& band, const std::vector<int>& crossing, const std::vector<std::pair<int, double>>& corners);
+  void build_band(int b, const std::vector<std::pair<int, double>>& seeds);
   void index_bands();
+  void share_interfaces();
+  double area_speed(int phase, int v) const;
+  void mirror_interfaces();
+  void hold_rows();
+  void project();
+  // level_set_flow.cpp
   double automatic_time_step() const;
   Vector p1_row_bounds() const;
 
@@ -195,6 +169,7 @@ class LevelSetFlow {
   const DifferentialOperators& ops_;
   const Vector& g_;
   FlowOptions options_;
+  std::unique_ptr<FlowScheme> scheme_;  // the time stepping: the only place that depends on the mode
   int num_phases_;
   std::vector<char> balloon_phase_;
   FlowConstraints constraints_;
@@ -204,11 +179,8 @@ class LevelSetFlow {
   bool band_exhausted_ = false;
   std::vector<char> phase_moved_;  // per phase: its front moved two rings or more from where its band was built
   int rebuilds_ = 0;
-  Vector row_bound_;     // #V Gershgorin bounds of the P1 Laplacian (p1_row_bounds)
-  int mass_scaled_ = 0;  // vertices whose lumped mass the explicit step scales up
-  bool mass_scaling_ = false;
+  Vector row_bound_;  // #V Gershgorin bounds of the P1 Laplacian (p1_row_bounds)
   double dt_ = 0, mean_edge_ = 0, reach_ = 0;
-  int last_solver_iterations_ = 0, solver_retries_ = 0;
 
   // Per-vertex (band, local index) entries of the vertices in some band (CSR over band_vertices_).
   std::vector<int> band_vertices_, entry_offset_, entry_band_, entry_local_;
@@ -216,7 +188,7 @@ class LevelSetFlow {
   std::vector<char> mirrored_slot_;  // per band vertex: its higher phase's row is mirrored (share_interfaces)
 
   // Scratch of size #V, reset after each use so that per-call work stays proportional to the band.
-  std::vector<int> local_index_, face_index_;
+  std::vector<int> local_index_;
   std::vector<char> active_;
   Vector phi_scratch_, distance_scratch_;
   std::vector<int> touched_;
