@@ -9,15 +9,20 @@ scripts/setup.sh
 /usr/bin/python3 scripts/lint.py addon tests bench scripts python
 scripts/build.sh
 ctest --test-dir build --output-on-failure -j2
-# Sanitizer tier: the GoogleTest binary and the CLI built with ASan + UBSan in build-asan; the GoogleTest suite, then
-# the bad-input suite with its CLI cases on the sanitized segrefine (its Python cases use build/'s module).
+# Sanitizer tier: the GoogleTest binary, the CLI and the Python module built with ASan + UBSan in build-asan; the
+# GoogleTest suite, then the Python tier (module and CLI cases, the bad-input suite among them) on the sanitized
+# module, which needs the sanitizer runtimes preloaded into Python. The batch tests are left out: their Dask worker
+# processes would each start under the sanitizers, and they exercise the same refine() calls.
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSEGREFINE_SANITIZE=ON \
   -DPython_EXECUTABLE=/usr/bin/python3 >/dev/null
-ninja -C build-asan -j2 segrefine_tests segrefine
-# -R '\.': GoogleTest's Suite.Test names only (the Python and Blender tiers need build/'s module).
+ninja -C build-asan -j2 segrefine_tests segrefine addon_stage
+# -R '\.': GoogleTest's Suite.Test names only.
 UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir build-asan --output-on-failure -j2 -R '\.'
-UBSAN_OPTIONS=print_stacktrace=1 SEGREFINE_BUILD=build-asan PYTHONPATH=build:build/addon \
-  /usr/bin/python3 -m pytest -q -p no:cacheprovider tests/python/test_bad_input.py
+# detect_leaks=0: CPython keeps its interned objects to exit, which LeakSanitizer reports as leaks.
+LD_PRELOAD="$(gcc -print-file-name=libasan.so) $(gcc -print-file-name=libubsan.so)" ASAN_OPTIONS=detect_leaks=0 \
+  UBSAN_OPTIONS=print_stacktrace=1 SEGREFINE_BUILD=build-asan PYTHONPATH=build-asan:build-asan/addon \
+  /usr/bin/python3 -m pytest -q -p no:cacheprovider tests/python \
+  --ignore=tests/python/test_batch.py --ignore=tests/python/test_batch_cluster.py
 # Fuzz tier: the libFuzzer targets (mesh readers, refine on small meshes) built with clang in build-fuzz, 60 s each.
 tests/fuzz/run.sh 60
 scripts/trixie.sh
