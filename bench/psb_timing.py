@@ -27,7 +27,7 @@ for m in [102, 282]:
     V, F = s.read_mesh(str(psb / "off" / f"{m}.off"))
     lab = np.loadtxt(psb / "seg" / "CGAL_SDF_k5_l0.26" / f"{m}.seg", dtype=np.int32)
     c0, w0 = time.process_time(), time.time()
-    out = s.refine(V, F, lab, **options)
+    out = s.detail.refine(V, F, lab, **options)  # takes measure_bare_product beside refine()'s options
     r = out["report"]
     print(m, len(V), "vertices: cpu", round(time.process_time() - c0, 2), "s, wall", round(time.time() - w0, 2),
           "s, steps", r["steps"], "converged", r["converged"], {k: float(f"{v:.3g}") for k, v in r["seconds"].items()},

@@ -85,7 +85,7 @@ def run(sr, V, F, labels, **options):
     """One refine; the bare-product yardstick is measured unless measure_bare_product=False (its assembly adds to
     cpu, not to the report's seconds)."""
     start, start_cpu = time.perf_counter(), time.process_time()
-    result = sr.refine(V, F, labels, **{"measure_bare_product": True, **options})
+    result = sr.detail.refine(V, F, labels, **{"measure_bare_product": True, **options})
     out = summary(result["report"], time.perf_counter() - start)
     # busy = cpu / wall is how much of the wall time the process actually ran.
     out["cpu"] = time.process_time() - start_cpu

@@ -143,7 +143,6 @@ RefineOptions parse_refine_keywords(const py::kwargs& kwargs, py::dict& inputs) 
   }
   for (const char* input : kRefineInputs)
     if (!inputs.contains(input)) inputs[input] = py::none();
-  validate(options);
   return options;
 }
 

@@ -10,9 +10,9 @@
 
 namespace segrefine::python {
 
-// Options from refine()'s keywords, validated against the schema's limits; the inputs beside them (vertex_colours,
-// corner_colours, indicator, progress) go to `inputs`, None where not given. Unknown keywords, wrong types and
-// values out of range raise ValueError naming the keyword.
+// Options from refine()'s keywords; the inputs beside them (vertex_colours, corner_colours, indicator, progress) go
+// to `inputs`, None where not given. Unknown keywords and wrong types raise ValueError naming the keyword; refine()
+// checks the limits (validate(), options_schema.h).
 RefineOptions parse_refine_keywords(const pybind11::kwargs& kwargs, pybind11::dict& inputs);
 
 // "criterion='concavity', scheme='explicit', ...": the defaults as refine()'s docstring lists them.

@@ -74,6 +74,63 @@ py::dict report_to_dict(const RefineResult& result) {
   return py::module_::import("json").attr("loads")(report_json(result));
 }
 
+// refine() and detail.refine(): the options from the keywords, the inputs checked, the result as a dict.
+py::dict refine_call(const py::array& V, const py::array& F, const py::array& face_labels, const py::kwargs& kwargs,
+                     const detail::RefineSwitches& switches) {
+  const Vertices v = to_vertices(V);
+  const Faces f = to_faces(F);
+  const IntVector labels = to_int_vector(face_labels, "face_labels", f.rows());
+  py::dict inputs;
+  RefineOptions options = parse_refine_keywords(kwargs, inputs);
+  const py::object vertex_colours = inputs["vertex_colours"], corner_colours = inputs["corner_colours"];
+  const py::object indicator = inputs["indicator"], progress = inputs["progress"];
+  if (!vertex_colours.is_none() && !corner_colours.is_none())
+    throw std::invalid_argument("give vertex_colours or corner_colours, not both");
+  if ((!vertex_colours.is_none() || !corner_colours.is_none()) && options.criterion != Criterion::Colour)
+    throw std::invalid_argument("colours are only used with criterion='colour'");
+  if (options.criterion == Criterion::Colour) {
+    if (vertex_colours.is_none() && corner_colours.is_none())
+      throw std::invalid_argument("criterion='colour' needs vertex_colours (n, 3) or corner_colours (m, 3, 3)");
+    if (!vertex_colours.is_none()) {
+      options.vertex_colours = to_colours(vertex_colours, "vertex_colours", v.rows());
+      check_colours(options.vertex_colours, v.rows(), "vertex_colours");
+    } else {
+      const Colours corners = to_colours(corner_colours, "corner_colours", 3 * f.rows());
+      check_colours(corners, 3 * f.rows(), "corner_colours");
+      options.vertex_colours = corner_to_vertex_colours(f, v, corners, static_cast<int>(v.rows()));
+    }
+  }
+  if (!indicator.is_none()) {
+    if (options.criterion != Criterion::Custom)
+      throw std::invalid_argument("indicator is only used with criterion='custom'");
+    auto g = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(indicator);
+    if (!g || g.ndim() != 1 || g.shape(0) != v.rows())
+      throw std::invalid_argument("indicator must be a float array of shape (" + std::to_string(v.rows()) + ",)");
+    options.indicator = Eigen::Map<const Vector>(g.data(), g.shape(0));
+  } else if (options.criterion == Criterion::Custom) {
+    throw std::invalid_argument("criterion='custom' needs indicator, one value in [0, 1] per vertex");
+  }
+  if (!progress.is_none()) {
+    options.progress = [progress](double fraction, const ZeroLevelSet& curves) {
+      py::gil_scoped_acquire acquire;
+      const py::object answer = progress(fraction, curves_to_list(curves));
+      return answer.is_none() || answer.cast<bool>();
+    };
+  }
+  RefineResult result;
+  {
+    py::gil_scoped_release release;
+    result = detail::refine(v, f, labels, options, switches);
+  }
+  py::dict out;
+  out["face_labels"] = to_numpy(result.face_labels);
+  out["vertex_labels"] = to_numpy(result.vertex_labels);
+  out["curves"] = curves_to_list(result.curves);
+  out["indicator"] = py::array_t<double>(result.indicator.size(), result.indicator.data());
+  out["report"] = report_to_dict(result);
+  return out;
+}
+
 }  // namespace
 
 void bind_refine(py::module_& m) {
@@ -101,13 +158,11 @@ None = the criterion's automatic value (weaker for 'constriction', where a loop 
 reported in report['search']['fidelity'].
 search_width=0, fidelity=0: the paper's pure flow of Eq. 4.
 scheme: 'explicit' or 'semi_implicit'. divergence: 'weak' (P1 weak form: stable on any mesh) or
-'paper' (Eq. 10's W_div of the quadratic-fit W_grad: unstable on irregular meshes, kept to compare). gamma: Eq. 5 scale, 0 = automatic. balloon: nu of Section 7.1,
+'paper' (Eq. 10's W_div of the quadratic-fit W_grad: unstable on irregular meshes; reproduces the paper). gamma: Eq. 5 scale, 0 = automatic. balloon: nu of Section 7.1,
 > 0 grows labelled segments. max_steps: the step cap, -1 = automatic (report['max_steps']: a safety net, runs end stationary before it),
 0 = no flow (the labels through level sets and back). time_step: 0 = automatic; explicit_stability: the automatic explicit step as a
 fraction of its stability bound, in (0, 1]. single_level_set: the paper's one-U mode (two-colourable
-segmentations only). evolve_interfaces_once: the explicit weak scheme steps a two-phase interface once, not once
-per side (same result, False to compare). measure_bare_product: fill report['seconds']['bare_product'] with the
-bare-product yardstick (costs time; for benchmarks). progress(fraction, curves) is called every reinitialisation period; returning False cancels
+segmentations only). progress(fraction, curves) is called every reinitialisation period; returning False cancels
 and raises Cancelled. The GIL is released while the flow runs.
 Returns a dict: face_labels (m,), vertex_labels (n,), curves (list of dicts: points (k,3), faces (k,),
 barycentric (k,3), edges (k,) (-1 inside a face: a junction), edge_t (k,), closed, segments (a, b), length,
@@ -119,60 +174,28 @@ indicator (n,), report (dict).)doc") +
   m.def(
       "refine",
       [](const py::array& V, const py::array& F, const py::array& face_labels, const py::kwargs& kwargs) {
-        const Vertices v = to_vertices(V);
-        const Faces f = to_faces(F);
-        const IntVector labels = to_int_vector(face_labels, "face_labels", f.rows());
-        py::dict inputs;
-        RefineOptions options = parse_refine_keywords(kwargs, inputs);
-        const py::object vertex_colours = inputs["vertex_colours"], corner_colours = inputs["corner_colours"];
-        const py::object indicator = inputs["indicator"], progress = inputs["progress"];
-        if (!vertex_colours.is_none() && !corner_colours.is_none())
-          throw std::invalid_argument("give vertex_colours or corner_colours, not both");
-        if ((!vertex_colours.is_none() || !corner_colours.is_none()) && options.criterion != Criterion::Colour)
-          throw std::invalid_argument("colours are only used with criterion='colour'");
-        if (options.criterion == Criterion::Colour) {
-          if (vertex_colours.is_none() && corner_colours.is_none())
-            throw std::invalid_argument("criterion='colour' needs vertex_colours (n, 3) or corner_colours (m, 3, 3)");
-          if (!vertex_colours.is_none()) {
-            options.vertex_colours = to_colours(vertex_colours, "vertex_colours", v.rows());
-            check_colours(options.vertex_colours, v.rows(), "vertex_colours");
-          } else {
-            const Colours corners = to_colours(corner_colours, "corner_colours", 3 * f.rows());
-            check_colours(corners, 3 * f.rows(), "corner_colours");
-            options.vertex_colours = corner_to_vertex_colours(f, v, corners, static_cast<int>(v.rows()));
-          }
-        }
-        if (!indicator.is_none()) {
-          if (options.criterion != Criterion::Custom)
-            throw std::invalid_argument("indicator is only used with criterion='custom'");
-          auto g = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(indicator);
-          if (!g || g.ndim() != 1 || g.shape(0) != v.rows())
-            throw std::invalid_argument("indicator must be a float array of shape (" + std::to_string(v.rows()) + ",)");
-          options.indicator = Eigen::Map<const Vector>(g.data(), g.shape(0));
-        } else if (options.criterion == Criterion::Custom) {
-          throw std::invalid_argument("criterion='custom' needs indicator, one value in [0, 1] per vertex");
-        }
-        if (!progress.is_none()) {
-          options.progress = [progress](double fraction, const ZeroLevelSet& curves) {
-            py::gil_scoped_acquire acquire;
-            const py::object answer = progress(fraction, curves_to_list(curves));
-            return answer.is_none() || answer.cast<bool>();
-          };
-        }
-        RefineResult result;
-        {
-          py::gil_scoped_release release;
-          result = refine(v, f, labels, options);
-        }
-        py::dict out;
-        out["face_labels"] = to_numpy(result.face_labels);
-        out["vertex_labels"] = to_numpy(result.vertex_labels);
-        out["curves"] = curves_to_list(result.curves);
-        out["indicator"] = py::array_t<double>(result.indicator.size(), result.indicator.data());
-        out["report"] = report_to_dict(result);
-        return out;
+        return refine_call(V, F, face_labels, kwargs, {});
       },
       py::arg("V"), py::arg("F"), py::arg("face_labels"), refine_doc.c_str());
+  py::module_ hooks = m.def_submodule(
+      "detail", "Switches for tests and benchmarks: they change how refine() does its work, not its result.");
+  hooks.def(
+      "refine",
+      [](const py::array& V, const py::array& F, const py::array& face_labels, const py::kwargs& kwargs) {
+        detail::RefineSwitches switches;
+        py::kwargs options;
+        for (const auto& [key, value] : kwargs) {
+          const std::string name = py::str(key);
+          if (name == "evolve_interfaces_once") switches.flow.evolve_interfaces_once = value.cast<bool>();
+          else if (name == "measure_bare_product") switches.measure_bare_product = value.cast<bool>();
+          else options[key] = value;
+        }
+        return refine_call(V, F, face_labels, options, switches);
+      },
+      py::arg("V"), py::arg("F"), py::arg("face_labels"),
+      "detail.refine(V, F, face_labels, **options): refine() with two more keywords, evolve_interfaces_once=True "
+      "(False: the explicit weak scheme steps a two-phase interface once per side) and measure_bare_product=False "
+      "(True: fill report['seconds']['bare_product'], the benchmarks' yardstick; costs time).");
 }
 
 }  // namespace segrefine::python

@@ -74,10 +74,8 @@ std::map<int, double> segment_depths(const Vertices& V, const Faces& F, const Me
 
 SearchResult search_boundaries(const Vertices& V, const Faces& F, const MeshTopology& t, const IntVector& face_labels,
                                const Vector& g, const SearchOptions& options) {
-  if (!(options.width >= 0) || !std::isfinite(options.width))
-    throw std::invalid_argument("search_width must be a non-negative number");
-  if (!options.fidelity || !(*options.fidelity >= 0) || !std::isfinite(*options.fidelity))
-    throw std::invalid_argument("fidelity must be a non-negative number");
+  // The limits of width and fidelity are validate()'s (options_schema.h); refine() resolves an automatic fidelity.
+  if (!options.fidelity) throw std::invalid_argument("search_boundaries needs a fidelity");
   SearchResult result;
   result.face_labels = face_labels;
   if (options.width == 0) return result;

@@ -217,7 +217,7 @@ void LevelSetFlow::share_interfaces() {
   }
   if (!scheme_->steps_rows_apart()) return;
   mirrored_slot_.assign(band_vertices_.size(), 0);
-  if (options_.evolve_interfaces_once) mirror_interfaces();
+  if (switches_.evolve_interfaces_once) mirror_interfaces();
   hold_rows();
   for (size_t b = 0; b < bands_.size(); ++b) scheme_->rows_changed(static_cast<int>(b), bands_[b]);
 }

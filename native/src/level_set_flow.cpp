@@ -38,25 +38,21 @@ std::unique_ptr<FlowScheme> make_scheme(const SchemeContext& context) {
 
 LevelSetFlow::LevelSetFlow(const Vertices& V, const Faces& F, const DifferentialOperators& ops, const Vector& g,
                            const IntVector& vertex_phases, int num_phases, const FlowOptions& options,
-                           std::vector<char> balloon_phase, FlowConstraints constraints)
+                           std::vector<char> balloon_phase, FlowConstraints constraints,
+                           detail::FlowSwitches switches)
     : V_(V),
       F_(F),
       ops_(ops),
       g_(g),
       options_(options),
+      switches_(switches),
       scheme_(make_scheme(SchemeContext{V, F, ops, g, options_, num_phases})),
       num_phases_(num_phases),
       balloon_phase_(std::move(balloon_phase)),
       constraints_(std::move(constraints)),
       vertex_phases_(vertex_phases) {
   const int n = ops.topology.num_vertices;
-  if (options.band_rings < 3) throw std::invalid_argument("band_rings must be at least 3");
-  if (options.reinit_interval < 1) throw std::invalid_argument("reinit_interval must be at least 1");
-  if (!(options.time_step >= 0) || !std::isfinite(options.time_step))
-    throw std::invalid_argument("time_step must be finite and non-negative (0 = automatic)");
-  if (!std::isfinite(options.balloon)) throw std::invalid_argument("balloon must be finite");
-  if (!(options.explicit_stability > 0 && options.explicit_stability <= 1))
-    throw std::invalid_argument("explicit_stability must lie in (0, 1]");
+  // The options' limits are validate()'s (options_schema.h, called by refine()); epsilon is not a refine() option.
   if (!(options.epsilon > 0)) throw std::invalid_argument("epsilon must be positive");
   if (g.size() != n) throw std::invalid_argument("indicator g must have one value per vertex");
   if (balloon_phase_.empty()) balloon_phase_.assign(num_phases, 1);

@@ -68,7 +68,7 @@ std::vector<OptionSchema> build_schema() {
                      scheme_names(), [](auto& o) -> auto& { return o.flow.scheme; }));
   s.push_back(choice("divergence", "", "",
                      "discretisation of the curvature term (weak: P1 weak form, stable on any mesh; paper: Eq. 10, "
-                     "unstable on irregular meshes, kept to compare)",
+                     "unstable on irregular meshes; reproduces the paper)",
                      divergence_names(), [](auto& o) -> auto& { return o.flow.divergence; }));
   s.push_back(field("band_rings", "--band", "K", {at_least(3)}, "narrow band around the curves, in rings",
                     [](auto& o) -> auto& { return o.flow.band_rings; }));
@@ -102,12 +102,6 @@ std::vector<OptionSchema> build_schema() {
                     [](auto& o) -> auto& { return o.single_level_set; }));
   s.push_back(field("keep_segments", "--keep-segments", "", {}, "no segment gives up its last vertex (none vanishes)",
                     [](auto& o) -> auto& { return o.flow.keep_segments; }));
-  s.push_back(field("evolve_interfaces_once", "", "", {},
-                    "explicit weak scheme: a two-phase interface is stepped once, not once per side (same result)",
-                    [](auto& o) -> auto& { return o.flow.evolve_interfaces_once; }));
-  s.push_back(field("measure_bare_product", "", "", {},
-                    "fill report['seconds']['bare_product'] (the benchmarks' yardstick; costs time)",
-                    [](auto& o) -> auto& { return o.measure_bare_product; }));
   s.push_back(field("search_width", "--search-width", "W", {at_least(0)},
                     "half-width of the search tube around each boundary, fraction of sqrt(area of the smaller "
                     "segment); 0 = no search (the paper's flow)",

@@ -10,7 +10,7 @@
 #include "refine_options.h"
 #include "segrefine/cut.h"
 #include "segrefine/mesh_io.h"
-#include "segrefine/options_schema.h"
+#include "segrefine/refine.h"
 
 namespace segrefine::cli {
 namespace {
@@ -61,7 +61,6 @@ int run_cut(int argc, char** argv) {
 
   CutResult cut;
   try {
-    validate(options);
     const RefineResult refined = refine(V, F, labels, options);
     cut = cut_mesh(V, F, refined.curves.curves, refined.vertex_labels, cut_options);
   } catch (const std::invalid_argument& e) {

@@ -7,7 +7,6 @@
 #include "commands.h"
 #include "refine_options.h"
 #include "segrefine/mesh_io.h"
-#include "segrefine/options_schema.h"
 #include "segrefine/refine.h"
 #include "segrefine/report_json.h"
 
@@ -77,7 +76,6 @@ int run_refine(int argc, char** argv) {
 
   RefineResult result;
   try {
-    validate(options);
     result = refine(V, F, labels, options);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(mesh_path + ": " + e.what());

@@ -14,8 +14,8 @@ namespace segrefine::cli {
 std::vector<OptionSpec> refine_option_specs();
 
 // V, F: the mesh the options are for (the colour files have a row per vertex or per face corner). Throws
-// std::invalid_argument naming the flag for a value of the wrong type or an unknown spelling; limits are checked by
-// validate() (options_schema.h).
+// std::invalid_argument naming the flag for a value of the wrong type or an unknown spelling; refine() checks the
+// limits (validate(), options_schema.h).
 RefineOptions parse_refine_options(const ParsedArgs& args, const Vertices& V, const Faces& F);
 
 }  // namespace segrefine::cli

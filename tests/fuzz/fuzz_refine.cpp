@@ -89,7 +89,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const double balloons[] = {0, 0, 0.5, -0.5};
   flow.balloon = pick(in, balloons);
   flow.keep_segments = in.ConsumeBool();
-  flow.evolve_interfaces_once = in.ConsumeBool();
+  detail::RefineSwitches switches;
+  switches.flow.evolve_interfaces_once = in.ConsumeBool();
   static const double widths[] = {0.3, 0.3, 0, 0.1, 1, -1};
   options.search.width = pick(in, widths);
   static const double fidelities[] = {-1, 0, 0.02, 0.4, 2};  // -1: unset (automatic)
@@ -99,7 +100,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
 
   RefineResult result;
   try {
-    result = refine(m.V, m.F, labels, options);
+    result = detail::refine(m.V, m.F, labels, options, switches);
   } catch (const std::invalid_argument&) {
     return 0;  // a refusal with a reason
   } catch (const std::runtime_error& error) {

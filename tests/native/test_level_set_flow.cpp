@@ -1,4 +1,4 @@
-// LevelSetFlow (level_set_flow.h): a two-phase interface stepped once (FlowOptions::evolve_interfaces_once) gives
+// LevelSetFlow (level_set_flow.h): a two-phase interface stepped once (detail::FlowSwitches) gives
 // the flow of stepping both of its sides.
 #include <gtest/gtest.h>
 
@@ -47,13 +47,13 @@ TEST(LevelSetFlow, TwoPhaseInterfacesSteppedOnceGiveTheSameFlow) {
   const int num_vertices = static_cast<int>(m.V.rows());
 
   for (const double balloon : {0.0, 0.3}) {
-    FlowOptions once;
-    once.balloon = balloon;
-    FlowOptions both = once;
+    FlowOptions options;
+    options.balloon = balloon;
+    detail::FlowSwitches both;
     both.evolve_interfaces_once = false;
     const std::vector<char> balloon_phase = {1, 0, 1, 0, 1};
-    LevelSetFlow a(m.V, m.F, ops, g, phases, 5, once, balloon_phase);
-    LevelSetFlow b(m.V, m.F, ops, g, phases, 5, both, balloon_phase);
+    LevelSetFlow a(m.V, m.F, ops, g, phases, 5, options, balloon_phase);
+    LevelSetFlow b(m.V, m.F, ops, g, phases, 5, options, balloon_phase, {}, both);
     EXPECT_EQ(b.mirrored_rows(), 0);
     EXPECT_EQ(a.evolved_rows() + a.mirrored_rows(), b.evolved_rows());
     EXPECT_GT(a.mirrored_rows(), b.evolved_rows() / 4) << "most interface rows are two-phase";

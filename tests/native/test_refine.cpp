@@ -230,6 +230,15 @@ TEST(Refine, SegmentVanishesCleanly) {
   EXPECT_LT(r.report.events[0].step, r.report.steps) << "recorded when it vanished, before convergence was seen";
   EXPECT_TRUE(r.report.converged);
 
+  // The single level set reports it too, at the last step (its phases are colours, not segments).
+  RefineOptions single = options;
+  single.single_level_set = true;
+  const RefineResult one = refine(m.V, m.F, labels, single);
+  ASSERT_EQ(one.report.events.size(), 1u);
+  EXPECT_EQ(one.report.events[0].kind, "vanished");
+  EXPECT_EQ(one.report.events[0].label, 1);
+  EXPECT_EQ(one.report.events[0].step, one.report.steps);
+
   options.flow.keep_segments = true;
   const RefineResult kept = refine(m.V, m.F, labels, options);
   EXPECT_GE((kept.vertex_labels.array() == 1).count(), 1);
@@ -266,6 +275,11 @@ TEST(Refine, SplitAndMerge) {
   EXPECT_EQ(split.curves.curves.size(), 2u);
   ASSERT_FALSE(split.report.events.empty());
   EXPECT_EQ(split.report.events[0].kind, "split");
+  RefineOptions single = options;
+  single.single_level_set = true;
+  const RefineResult split_single = refine(m.V, m.F, dumbbell, single);
+  ASSERT_FALSE(split_single.report.events.empty());
+  EXPECT_EQ(split_single.report.events[0].kind, "split");
 
   // Two discs 1.5 edges apart, grown towards each other by the balloon force: they merge into one.
   const IntVector pair = label_faces(m, [](const Vec3& c) {

@@ -44,7 +44,8 @@ def test_outputs_have_documented_shapes_and_lie_on_faces():
 def test_bare_product_is_measured_only_when_asked_and_changes_nothing():
     V, F, labels = disc_problem()
     plain = _segrefine.refine(V, F, labels, criterion="constriction", max_steps=60)
-    measured = _segrefine.refine(V, F, labels, criterion="constriction", max_steps=60, measure_bare_product=True)
+    measured = _segrefine.detail.refine(V, F, labels, criterion="constriction", max_steps=60,
+                                        measure_bare_product=True)
     assert plain["report"]["seconds"]["bare_product"] == 0
     assert measured["report"]["seconds"]["bare_product"] > 0
     np.testing.assert_array_equal(plain["vertex_labels"], measured["vertex_labels"])
@@ -57,7 +58,8 @@ def test_interfaces_stepped_once_give_the_flow_of_both_sides():
     c = V[F].mean(axis=1) - 0.5
     labels = ((c[:, 0] > 0).astype(np.int32) + 2 * (c[:, 1] > 0)).astype(np.int32)
     once = _segrefine.refine(V, F, labels, criterion="constriction", max_steps=120)
-    both = _segrefine.refine(V, F, labels, criterion="constriction", max_steps=120, evolve_interfaces_once=False)
+    both = _segrefine.detail.refine(V, F, labels, criterion="constriction", max_steps=120,
+                                    evolve_interfaces_once=False)
     np.testing.assert_array_equal(once["vertex_labels"], both["vertex_labels"])
     assert len(once["curves"]) == len(both["curves"]) >= 4
     for a, b in zip(once["curves"], both["curves"]):

@@ -6,7 +6,7 @@
 // partition the mesh with no gaps or overlaps, whatever the adjacency of the segments (junctions, odd cycles).
 // phi is stored only in the bands: phase a keeps the vertices within band_rings + 2 rings of its boundary (paper
 // mode; band_rings - 1 in the weak form). Where only two phases a < b meet, phi_b = -phi_a: b takes a's distances
-// at each reinitialisation and, in the explicit weak scheme, a's steps (FlowOptions::evolve_interfaces_once).
+// at each reinitialisation and, in the explicit weak scheme, a's steps (detail::FlowSwitches).
 #pragma once
 
 #include <memory>
@@ -58,10 +58,6 @@ struct FlowOptions {
   double balloon = 0;
   // No phase gives up its last vertex: segments shrink to a vertex but never vanish.
   bool keep_segments = false;
-  // Explicit weak scheme: where only phases a < b meet, phi_b = -phi_a after every projection, so phase a's step
-  // gives phase b's too and b skips those rows (the same result; up to half the work of a step). false evolves
-  // every phase everywhere (to compare).
-  bool evolve_interfaces_once = true;
   double epsilon = 1e-3;  // |grad U| is regularised as sqrt(|grad U|^2 + epsilon^2) (DESIGN.md note 5)
   // Converged when, over `convergence_periods` consecutive reinitialisation periods, no edge crossing of the curves
   // moved more than convergence_tolerance mean edge lengths (scaled down for periods shorter in time than
@@ -83,6 +79,15 @@ struct FlowConstraints {
   IntVector reference_phases;
 };
 
+namespace detail {
+// How the flow does its work, for tests and benchmarks: the result is the same either way.
+struct FlowSwitches {
+  // Explicit weak scheme: where only phases a < b meet, phi_b = -phi_a after every projection, so phase a's step
+  // gives phase b's too and b skips those rows (up to half the work of a step). false steps every phase everywhere.
+  bool evolve_interfaces_once = true;
+};
+}  // namespace detail
+
 class FlowScheme;
 
 // The bands, their reinitialisation and the projection (flow_bands.cpp), the time step and the dispatch to the
@@ -95,9 +100,11 @@ class LevelSetFlow {
   //   vertex_phases  #V initial phase of every vertex, 0 .. num_phases-1
   //   balloon_phase  num_phases flags: phases the balloon force acts on (empty = all)
   //   constraints    the tube and the fidelity term (none by default: the paper's flow)
+  //   switches       how the work is done (tests and benchmarks)
   LevelSetFlow(const Vertices& V, const Faces& F, const DifferentialOperators& ops, const Vector& g,
                const IntVector& vertex_phases, int num_phases, const FlowOptions& options,
-               std::vector<char> balloon_phase = {}, FlowConstraints constraints = {});
+               std::vector<char> balloon_phase = {}, FlowConstraints constraints = {},
+               detail::FlowSwitches switches = {});
   ~LevelSetFlow();
 
   // ---- methods
@@ -127,7 +134,7 @@ class LevelSetFlow {
   // Vertices slowed by selective mass scaling in the explicit scheme (their steady state is unchanged).
   int mass_scaled_vertices() const;
   // Rows (band vertices) the next step evolves, over all phases, and rows it takes from a lower phase's step
-  // instead (FlowOptions::evolve_interfaces_once).
+  // instead (detail::FlowSwitches::evolve_interfaces_once).
   int evolved_rows() const;
   int mirrored_rows() const;
   // Phase bands built, the first builds included.
@@ -169,6 +176,7 @@ class LevelSetFlow {
   const DifferentialOperators& ops_;
   const Vector& g_;
   FlowOptions options_;
+  detail::FlowSwitches switches_;
   std::unique_ptr<FlowScheme> scheme_;  // the time stepping: the only place that depends on the mode
   int num_phases_;
   std::vector<char> balloon_phase_;

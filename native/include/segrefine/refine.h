@@ -35,9 +35,6 @@ struct RefineOptions {
   // The paper's single level set U with alternating signs: only for segmentations whose adjacency graph is
   // two-colourable (kept to compare against; the default handles any segmentation).
   bool single_level_set = false;
-  // Measure the bare-product yardstick (RefineReport::seconds_bare_product) every period. It assembles the bands'
-  // operators as sparse matrices, work the flow itself does not need, so only benchmarks ask for it.
-  bool measure_bare_product = false;
   // Called every reinitialisation period with the fraction done and the current curves; returning false cancels
   // (refine then throws Cancelled).
   std::function<bool(double, const ZeroLevelSet&)> progress;
@@ -56,8 +53,8 @@ struct Cancelled : std::runtime_error {
 struct TopologyEvent {
   std::string kind;  // "vanished", "split" or "merged"
   int label = -1;
-  // vanished: end of the period in which it was first seen empty, 0 for a segment too small to own a vertex
-  // (components_before = 0); split/merged: the last step
+  // vanished: end of the period in which it was first seen empty (single_level_set: the last step; its phases are
+  // colours), 0 for a segment too small to own a vertex (components_before = 0); split/merged: the last step
   int step = 0;
   int components_before = 0, components_after = 0;
 };
@@ -74,6 +71,7 @@ struct RefineReport {
   double seconds_reinitialise = 0;  // work (curve extraction, convergence test, energy, progress callback)
   double seconds_periods = 0;
   double seconds_bare_product = 0;  // one bare band operator pass, averaged like the steps; 0 unless measured
+                                    // (detail::RefineSwitches)
   int band_size = 0;  // vertices in the bands at the end (largest over the run in max_band_size)
   int max_band_size = 0;
   int reinitialisations = 0;
@@ -103,6 +101,18 @@ struct RefineResult {
 // Refines the segmentation face_labels (#F, labels >= 0, or -1 for unlabelled faces; a label's faces need not be
 // connected). Throws std::invalid_argument for invalid meshes, labels or options.
 RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_labels, const RefineOptions& options);
+
+namespace detail {
+// Switches for tests and benchmarks: they change how refine() does its work or what it measures, not its result.
+struct RefineSwitches {
+  FlowSwitches flow;
+  // Measure the bare-product yardstick (RefineReport::seconds_bare_product) every period. It assembles the bands'
+  // operators as sparse matrices, work the flow itself does not need.
+  bool measure_bare_product = false;
+};
+RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_labels, const RefineOptions& options,
+                    const RefineSwitches& switches);
+}  // namespace detail
 
 // J of Eq. 2: the length of the curves weighted by g interpolated along them.
 double curve_energy(const ZeroLevelSet& curves, const Faces& F, const Vector& g);
