@@ -28,7 +28,7 @@ struct LocalPoints {
   int size() const { return static_cast<int>(u.size()); }
 };
 
-// First fundamental form of chi(u,v) = (u, v, h(u,v)) (DESIGN.md note 1: 1 + h_u^2, not the paper's 1 - w1^2).
+// First fundamental form of chi(u,v) = (u, v, h(u,v)) (numerical note 1: 1 + h_u^2, not the paper's 1 - w1^2).
 struct FirstForm {
   FirstForm(double hu, double hv) : E(1 + hu * hu), F(hu * hv), G(1 + hv * hv), det(E * G - F * F) {}
   double E, F, G, det;

@@ -169,7 +169,7 @@ std::vector<int> flow_loop(const Vertices& V, const Faces& F, const MeshTopology
 }
 
 // Segments that vanished, split or merged between the input's vertex labels and the result's, in the order of
-// map.labels; then the segments too small to own a vertex (DESIGN.md note 8b), gone before the flow starts.
+// map.labels; then the segments too small to own a vertex (numerical note 8b), gone before the flow starts.
 // vanished_at (per phase = per label; empty in single level set mode, whose phases are colours): the step at which
 // a segment was first seen empty, else the last step.
 std::vector<TopologyEvent> topology_events(const MeshTopology& t, const PhaseMap& map,

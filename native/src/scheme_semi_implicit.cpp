@@ -1,5 +1,5 @@
 // The semi-implicit weak scheme: (I - dt A(U^n)) U^{n+1} = U^n over the band's updated rows, A the P1 weak form
-// (weak_form.h) as sparse matrices, solved by conjugate gradients (flux_step.h; DESIGN.md note 6). Stable at any
+// (weak_form.h) as sparse matrices, solved by conjugate gradients (flux_step.h; numerical note 6). Stable at any
 // step; the linearised scheme moves strongly curved fronts too slowly and merges fronts two edges apart at long
 // steps, so the automatic step is semi_implicit_scale times the explicit bound.
 #include "flow_scheme.h"

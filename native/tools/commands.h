@@ -1,6 +1,7 @@
-// Subcommands of the `segrefine` executable (contracts in ../shared/DESIGN.md). Each receives its own name as
-// argv[0] followed by its arguments and returns the process exit code: 0 on success, 2 on bad input (it throws
-// std::invalid_argument with a one-line reason, which main prints). Register a new one with one line in main.cpp.
+// Subcommands of the `segrefine` executable (usage and formats: README.md, "Command line"). Each receives its own
+// name as argv[0] followed by its arguments and returns the process exit code: 0 on success, 2 on bad input (it
+// throws std::invalid_argument with a one-line reason, which main prints). Register a new one with one line in
+// main.cpp.
 #pragma once
 
 namespace segrefine::cli {

@@ -1,4 +1,4 @@
-// Local frames, fit selection (DESIGN.md note 2) and the curvature sign convention (note 4).
+// Local frames, fit selection (numerical note 2) and the curvature sign convention (note 4).
 #include <gtest/gtest.h>
 
 #include <Eigen/SVD>

@@ -161,7 +161,7 @@ TEST(Refine, JaggedBoundaryMovesOntoConcaveCrease) {
   expect_points_on_faces(m.V, m.F, r.curves);
 }
 
-// A boundary already on a sharp concave crease stays within half an edge of it (DESIGN.md note 8b).
+// A boundary already on a sharp concave crease stays within half an edge of it (numerical note 8b).
 TEST(Refine, GoodBoundaryOnCreaseStays) {
   const int rings = 100;
   const auto m = flow_meshes::revolution(80, rings, [](double s) {

@@ -1,4 +1,4 @@
-"""`segrefine refine`: outputs in the DESIGN.md formats, criteria options, exit code 2 with one-line reasons."""
+"""`segrefine refine`: outputs in the command line's formats, criteria options, exit code 2 with one-line reasons."""
 import json
 
 import numpy as np

@@ -1,4 +1,4 @@
-// Colour indicators for texture / vertex-colour segmentation (Section 7.1, DESIGN.md note 10).
+// Colour indicators for texture / vertex-colour segmentation (Section 7.1, numerical note 10).
 #pragma once
 
 #include "segrefine/operators.h"
@@ -30,7 +30,7 @@ struct ColourOptions {
   double gamma = 0.0;  // Eq. 5 scale for |grad I|; 0 = automatic
   double exponent = 2.0;
   // Hue vectors are (a, b) / sqrt(a^2 + b^2 + chroma_floor^2): unit for saturated colours, fading to zero for grey,
-  // which has no hue (DESIGN.md note 10).
+  // which has no hue (numerical note 10).
   double chroma_floor = 5.0;
 };
 

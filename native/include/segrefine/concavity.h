@@ -6,7 +6,7 @@
 namespace segrefine {
 
 // Per-face orientation that makes every component consistently wound and, where the component is closed, outward
-// (positive signed volume; DESIGN.md note 3). Entry f is +1 to keep face f's winding, -1 to flip it.
+// (positive signed volume; numerical note 3). Entry f is +1 to keep face f's winding, -1 to flip it.
 // Throws std::invalid_argument naming an edge when a component is non-orientable (Moebius strip, Klein bottle):
 // concavity is undefined there.
 std::vector<int> outward_face_orientation(const Vertices& V, const Faces& F, const MeshTopology& topology);

@@ -1,5 +1,5 @@
 // Fast marching on triangle meshes (Kimmel and Sethian 1998): unsigned geodesic distances from seed vertices or
-// from the zero level set of a piecewise-linear function (reinitialisation, DESIGN.md note 7).
+// from the zero level set of a piecewise-linear function (reinitialisation, numerical note 7).
 #pragma once
 
 #include <cmath>
@@ -71,7 +71,7 @@ void fast_marching(const Vertices& V, const Faces& F, const MeshTopology& t,
                    FastMarchingWorkspace& workspace);
 
 // Seeds for the distance to the zero level set of the piecewise-linear function phi, exact inside every crossed face
-// (DESIGN.md note 7). In a face whose corners take both signs (or with an edge where phi == 0 at both ends) the zero
+// (numerical note 7). In a face whose corners take both signs (or with an edge where phi == 0 at both ends) the zero
 // set is a segment; each corner with phi != 0 gets |phi| / |grad phi| of the face's linear phi, its Euclidean
 // distance in the face's plane to the line carrying that segment, the minimum over its crossed faces; vertices with
 // phi == 0 get 0. The line rather than the segment: the two differ only where the foot of the perpendicular falls

@@ -8,13 +8,13 @@
 
 namespace segrefine {
 
-// Vertex label = the label covering most of the vertex's incident area (DESIGN.md note 8b); ties go to the smaller
+// Vertex label = the label covering most of the vertex's incident area (numerical note 8b); ties go to the smaller
 // label. The initial zero set then runs through the midpoints of edges whose ends differ, strictly between vertices:
 // a boundary that followed mesh edges starts at most half an edge away from where it was.
 IntVector vertex_labels_from_faces(const Vertices& V, const Faces& F, const MeshTopology& t,
                                    const IntVector& face_labels);
 
-// Face label = the phase covering the larger part of the face's area (DESIGN.md note 12), where phase a covers the
+// Face label = the phase covering the larger part of the face's area (numerical note 12), where phase a covers the
 // part of the face in which phi(., a) is smallest among the phases of the face's corners (phi linear over the face).
 //   vertex_labels  #V phase of each vertex
 //   phi(v, a)      level-set value of phase a at vertex v (negative inside a)

@@ -2,7 +2,7 @@
 //
 // Any segmentation: one signed distance phi_a per phase (segment), negative inside, evolved independently in its
 // own narrow band, then projected at every vertex by subtracting the mean of the two smallest values (Zhao, Chan,
-// Merriman, Osher 1996; DESIGN.md note 8). Exactly one phase is negative at every vertex afterwards, so the phases
+// Merriman, Osher 1996; numerical note 8). Exactly one phase is negative at every vertex afterwards, so the phases
 // partition the mesh with no gaps or overlaps, whatever the adjacency of the segments (junctions, odd cycles).
 // phi is stored only in the bands: phase a keeps the vertices within band_rings + 2 rings of its boundary (paper
 // mode; band_rings - 1 in the weak form). Where only two phases a < b meet, phi_b = -phi_a: b takes a's distances
@@ -29,7 +29,7 @@ enum class Divergence {
 };
 
 enum class Scheme {
-  SemiImplicit,  // (I - dt A(U^n)) U^{n+1} = U^n over the band, by conjugate gradients (DESIGN.md note 6)
+  SemiImplicit,  // (I - dt A(U^n)) U^{n+1} = U^n over the band, by conjugate gradients (numerical note 6)
   Explicit,      // U^{n+1} = U^n + dt A(U^n) U^n, the paper's scheme
 };
 
@@ -58,7 +58,7 @@ struct FlowOptions {
   double balloon = 0;
   // No phase gives up its last vertex: segments shrink to a vertex but never vanish.
   bool keep_segments = false;
-  double epsilon = 1e-3;  // |grad U| is regularised as sqrt(|grad U|^2 + epsilon^2) (DESIGN.md note 5)
+  double epsilon = 1e-3;  // |grad U| is regularised as sqrt(|grad U|^2 + epsilon^2) (numerical note 5)
   // Converged when, over `convergence_periods` consecutive reinitialisation periods, no edge crossing of the curves
   // moved more than convergence_tolerance mean edge lengths (scaled down for periods shorter in time than
   // reinit_interval steps of h^2, as explicit steps are), or J changed by less than 1% of that fraction.
@@ -108,7 +108,7 @@ class LevelSetFlow {
   ~LevelSetFlow();
 
   // ---- methods
-  // Resets phi to signed distances, seeded exactly from the zero crossings (DESIGN.md note 7), so the curves do not
+  // Resets phi to signed distances, seeded exactly from the zero crossings (numerical note 7), so the curves do not
   // move; where only the bands of phases a < b reach, phi_b = -phi_a (one march for both). A phase's band is
   // rebuilt around its current boundary when that front has moved two rings or more since it was built; otherwise
   // it is kept with its operators.

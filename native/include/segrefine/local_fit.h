@@ -10,7 +10,7 @@
 
 namespace segrefine {
 
-// Which fit a vertex got (DESIGN.md note 2): the quadratic fit needs 6 well-conditioned points, so a vertex of low
+// Which fit a vertex got (numerical note 2): the quadratic fit needs 6 well-conditioned points, so a vertex of low
 // valence or on the boundary grows its support to the 2-ring, and falls back to the linear fit if that is still
 // ill-conditioned.
 enum class FitKind : int { Quadratic = 0, QuadraticTwoRing = 1, Linear = 2, LinearTwoRing = 3 };

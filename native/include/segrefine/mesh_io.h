@@ -1,4 +1,4 @@
-// File formats of DESIGN.md's contracts: meshes (OFF, OBJ, PLY), Princeton face labels (.seg), curves (OBJ lines).
+// File formats: meshes (OFF, OBJ, PLY), Princeton face labels (.seg), curves (OBJ lines).
 // Every reader throws std::invalid_argument("<path>: <reason>") or ("<path>:<line>: <reason>"), never aborts.
 #pragma once
 

@@ -91,7 +91,7 @@ struct RefineReport {
 };
 
 struct RefineResult {
-  IntVector face_labels;    // #F refined labels (area majority, DESIGN.md note 12); -1 stays "unlabelled"
+  IntVector face_labels;    // #F refined labels (area majority, numerical note 12); -1 stays "unlabelled"
   IntVector vertex_labels;  // #V
   ZeroLevelSet curves;      // the refined boundaries, labelled with the caller's labels
   Vector indicator;         // #V g used

@@ -1,4 +1,4 @@
-// Zero level set of a multi-phase level-set representation as a network of polylines through faces (DESIGN.md notes
+// Zero level set of a multi-phase level-set representation as a network of polylines through faces (numerical notes
 // 8 and 12). Intrinsic first (face, edge, barycentric coordinates), positions second, as libigl's isolines_intrinsic.
 #pragma once
 
