@@ -41,7 +41,7 @@ SEGREFINE_HIDDEN int __wrap_lstat(const char *path, struct stat *buf) { return s
 SEGREFINE_HIDDEN int __wrap_fstat64(int fd, struct stat64 *buf) { return segrefine_fxstat64(1, fd, buf); }
 
 // glibc 2.34 moved pthread_once into libc.so.6; the 2.2.5 version is in libpthread.so.0 before that (a NEEDED of
-// the module, an empty stub since 2.34).
+// the module; from 2.34 on that library exists for compatibility and defines nothing).
 int segrefine_pthread_once(pthread_once_t *, void (*)());
 __asm__(".symver segrefine_pthread_once, pthread_once@GLIBC_2.2.5");
 SEGREFINE_HIDDEN int __wrap_pthread_once(pthread_once_t *once, void (*init)()) {

@@ -55,6 +55,15 @@ def peanut():
     return obj
 
 
+def click(window, x, y, away):
+    """A left click at (x, y), then the pointer moved by `away` so that no tooltip covers the picture."""
+    window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x, y=y)
+    yield 0.2
+    window.event_simulate(type='LEFTMOUSE', value='PRESS', x=x, y=y)
+    window.event_simulate(type='LEFTMOUSE', value='RELEASE', x=x, y=y)
+    window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x + away[0], y=y + away[1])
+
+
 def steps():
     window, area, region = view3d()
     for obj in list(bpy.data.objects):
@@ -77,12 +86,7 @@ def steps():
     yield 0.5
     sidebar = next(r for r in area.regions if r.type == 'UI')
     # Open the Flow sub-panel: a click on its header (the third one, about 313 px below the sidebar's top).
-    x, y = sidebar.x + 60, sidebar.y + sidebar.height - 313
-    window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x, y=y)
-    yield 0.2
-    window.event_simulate(type='LEFTMOUSE', value='PRESS', x=x, y=y)
-    window.event_simulate(type='LEFTMOUSE', value='RELEASE', x=x, y=y)
-    window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x - 400, y=y)
+    yield from click(window, sidebar.x + 60, sidebar.y + sidebar.height - 313, (-400, 0))
     for _ in range(3):  # the opening animation: the headers below move down over a few redraws
         sidebar.tag_redraw()
         yield 0.5
@@ -104,12 +108,7 @@ def steps():
     yield from save_screenshot(window, area, os.path.join(OUT, "results.png"), sidebar)
     # The redo panel ("Adjust Last Operation") opened by a click on its header, bottom left.
     hud = next(r for r in area.regions if r.type == 'HUD')
-    x, y = hud.x + 40, hud.y + hud.height - 12
-    window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x, y=y)
-    yield 0.2
-    window.event_simulate(type='LEFTMOUSE', value='PRESS', x=x, y=y)
-    window.event_simulate(type='LEFTMOUSE', value='RELEASE', x=x, y=y)
-    window.event_simulate(type='MOUSEMOVE', value='NOTHING', x=x + 400, y=y + 300)
+    yield from click(window, hud.x + 40, hud.y + hud.height - 12, (400, 300))
     yield 0.5
     yield from save_screenshot(window, area, os.path.join(OUT, "finished_run.png"), area)
 

@@ -14,7 +14,7 @@ import pytest
 from batch_fixtures import BATCH, ENV, read_summary, run_batch, write_dataset
 
 ROWS = 10
-pytestmark = pytest.mark.skipif(shutil.which("dask") is None, reason="the dask command (python3-distributed)")
+pytestmark = pytest.mark.skipif(shutil.which("dask") is None, reason="needs the dask command of python3-distributed, which scripts/setup.sh installs")
 
 
 def wait_for(condition, seconds, what):
