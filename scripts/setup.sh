@@ -6,7 +6,7 @@ packages=(
   python3-numpy python3-scipy python3-pytest python3-matplotlib python3-dask python3-distributed python3-tqdm
   libgtest-dev libgmock-dev libbenchmark-dev cmake ninja-build g++ xvfb xauth debootstrap libgl1-mesa-dri zip unzip
   clang-14 libclang-rt-14-dev libfuzzer-14-dev
-  libcli11-dev nlohmann-json3-dev pyflakes3
+  libcli11-dev nlohmann-json3-dev pyflakes3 clang-format-14
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -45,7 +45,9 @@ void bind_io(py::module_& m) {
   static const std::string segment_doc =
       "CGAL Shape Diameter Function segmentation: int32 (m,) segment ids in face order.\n"
       "V: float64 (n, 3); F: int32 or int64 (m, 3), a closed, consistently oriented triangle mesh without zero-area\n"
-      "faces. clusters: SDF clusters, 1 to " + std::to_string(kMaxSdfClusters) + " (segments are their connected\n"
+      "faces. clusters: SDF clusters, 1 to " +
+      std::to_string(kMaxSdfClusters) +
+      " (segments are their connected\n"
       "components, usually more); fewer are used, with a UserWarning, when the mesh has fewer distinct SDF values.\n"
       "smoothing: graph-cut lambda in [0, 1]. Raises ValueError naming the problem.";
   m.def(
@@ -125,8 +127,7 @@ void bind_io(py::module_& m) {
         }
         return to_int32_array(labels);
       },
-      py::arg("V"), py::arg("F"), py::arg("clusters") = 5, py::arg("smoothing") = 0.26,
-      segment_doc.c_str());
+      py::arg("V"), py::arg("F"), py::arg("clusters") = 5, py::arg("smoothing") = 0.26, segment_doc.c_str());
   m.def(
       "evaluate_segmentation",
       [](const py::object& V, const py::object& F, const py::object& labels, const py::object& truth,

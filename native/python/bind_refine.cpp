@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "convert.h"
 #include "bind_options.h"
+#include "convert.h"
 #include "segrefine/colour.h"
 #include "segrefine/refine.h"
 #include "segrefine/report_json.h"
@@ -186,9 +186,12 @@ indicator (n,), report (dict).)doc") +
         py::kwargs options;
         for (const auto& [key, value] : kwargs) {
           const std::string name = py::str(key);
-          if (name == "evolve_interfaces_once") switches.flow.evolve_interfaces_once = value.cast<bool>();
-          else if (name == "measure_bare_product") switches.measure_bare_product = value.cast<bool>();
-          else options[key] = value;
+          if (name == "evolve_interfaces_once")
+            switches.flow.evolve_interfaces_once = value.cast<bool>();
+          else if (name == "measure_bare_product")
+            switches.measure_bare_product = value.cast<bool>();
+          else
+            options[key] = value;
         }
         return refine_call(V, F, face_labels, options, switches);
       },

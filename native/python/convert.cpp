@@ -39,8 +39,8 @@ py::array as_array(const py::handle& value, const char* name) {
       converted = py::none();  // numpy refuses ragged lists
     }
   }
-  if (!py::isinstance<py::array>(converted) || std::string("OUSV").find(py::array(converted).dtype().kind()) !=
-                                                   std::string::npos)
+  if (!py::isinstance<py::array>(converted) ||
+      std::string("OUSV").find(py::array(converted).dtype().kind()) != std::string::npos)
     throw std::invalid_argument(std::string(name) + " must be a numeric array, got " + describe(value));
   return py::reinterpret_borrow<py::array>(converted);
 }

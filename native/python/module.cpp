@@ -9,7 +9,7 @@ void bind_io(py::module_& m);
 void bind_options(py::module_& m);
 void bind_refine(py::module_& m);
 void bind_cut(py::module_& m);
-}
+}  // namespace segrefine::python
 
 PYBIND11_MODULE(_segrefine, m) {
   m.doc() = "segrefine native core: mesh segmentation refinement (Kaplansky & Tal 2009)";

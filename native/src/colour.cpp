@@ -68,8 +68,10 @@ Colours corner_to_vertex_colours(const Faces& F, const Vertices& V, const Colour
   }
   // Where every face around a vertex has zero area, its corners count alike; a vertex of no face stays black.
   for (int v = 0; v < num_vertices; ++v)
-    if (weight(v) > 0) sum.row(v) /= weight(v);
-    else if (corners(v) > 0) sum.row(v) = plain.row(v) / corners(v);
+    if (weight(v) > 0)
+      sum.row(v) /= weight(v);
+    else if (corners(v) > 0)
+      sum.row(v) = plain.row(v) / corners(v);
   return sum;
 }
 

@@ -335,8 +335,9 @@ void fast_marching(const Vertices& V, const Faces& F, const MeshTopology& t,
   touched.clear();
   workspace.heap.clear();
   VertexHeap heap(workspace.heap, workspace.heap_slot);
-  Marcher marcher{V, F, t, active, max_distance, distance, touched, workspace.state, workspace.fan.get(),
-                  workspace.fan_built, heap};
+  Marcher marcher{
+      V,   F, t, active, max_distance, distance, touched, workspace.state, workspace.fan.get(), workspace.fan_built,
+      heap};
   marcher.run(seeds);
   for (int v : touched) workspace.state[v] = kFar;
 }

@@ -116,8 +116,10 @@ void LevelSetFlow::redistance(Band& band, const std::vector<int>& crossing,
     const int v = band.vertices[i];
     bool rim = false;
     for (int w : t.vertex_neighbors[v]) rim = rim || !shared_[w];
-    if (rim) seeds_.emplace_back(v, std::abs(bands_[entry_band_[e]].phi(entry_local_[e])));
-    else active_[v] = 0;
+    if (rim)
+      seeds_.emplace_back(v, std::abs(bands_[entry_band_[e]].phi(entry_local_[e])));
+    else
+      active_[v] = 0;
   }
   seeds_.erase(std::remove_if(seeds_.begin(), seeds_.end(), [&](const auto& seed) { return !active_[seed.first]; }),
                seeds_.end());
@@ -159,8 +161,8 @@ void LevelSetFlow::build_band(int b, const std::vector<std::pair<int, double>>& 
         band.depth.push_back(d + 1);
       }
   }
-  band.updated_rows = static_cast<int>(
-      std::upper_bound(band.depth.begin(), band.depth.end(), options_.band_rings - 2) - band.depth.begin());
+  band.updated_rows = static_cast<int>(std::upper_bound(band.depth.begin(), band.depth.end(), options_.band_rings - 2) -
+                                       band.depth.begin());
   band.evolved.resize(band.updated_rows);
   for (int i = 0; i < band.updated_rows; ++i) band.evolved[i] = i;
   scheme_->build(b, band, local_index_);
@@ -322,8 +324,10 @@ void LevelSetFlow::project() {
       // Keep the old phase: swap the two smallest values so it stays the only negative one.
       for (int e = begin; e < end; ++e) {
         double& value = bands_[entry_band_[e]].phi(entry_local_[e]);
-        if (e == best) value = 0.5 * (m2 - m1);
-        else if (bands_[entry_band_[e]].phase == vertex_phases_(v)) value = -0.5 * (m2 - m1);
+        if (e == best)
+          value = 0.5 * (m2 - m1);
+        else if (bands_[entry_band_[e]].phase == vertex_phases_(v))
+          value = -0.5 * (m2 - m1);
       }
       continue;
     }

@@ -49,9 +49,8 @@ class FlowScheme {
   virtual void step(int b, FlowBand& band) = 0;
   // The flux (gradient at the flux points) and divergence operators of slot b as sparse matrices, for the
   // bare-product yardstick: the scheme's own, or assembled into the storage given.
-  virtual void bare_operators(int b, const FlowBand& band, SparseMatrix& flux_storage,
-                              SparseMatrix& divergence_storage, const SparseMatrix*& flux,
-                              const SparseMatrix*& divergence) const = 0;
+  virtual void bare_operators(int b, const FlowBand& band, SparseMatrix& flux_storage, SparseMatrix& divergence_storage,
+                              const SparseMatrix*& flux, const SparseMatrix*& divergence) const = 0;
 
   // ---- counters and messages
   virtual int mass_scaled_vertices() const { return 0; }

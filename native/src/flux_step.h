@@ -56,8 +56,9 @@ void semi_implicit_step(FlowBand& band, double dt, const Advance& advance, const
       return;
     }
   }
-  throw std::runtime_error("semi-implicit step: the linear solver did not converge even with 8 substeps; try the explicit "
-                           "scheme");
+  throw std::runtime_error(
+      "semi-implicit step: the linear solver did not converge even with 8 substeps; try the explicit "
+      "scheme");
 }
 
 }  // namespace segrefine

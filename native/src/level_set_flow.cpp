@@ -38,8 +38,7 @@ std::unique_ptr<FlowScheme> make_scheme(const SchemeContext& context) {
 
 LevelSetFlow::LevelSetFlow(const Vertices& V, const Faces& F, const DifferentialOperators& ops, const Vector& g,
                            const IntVector& vertex_phases, int num_phases, const FlowOptions& options,
-                           std::vector<char> balloon_phase, FlowConstraints constraints,
-                           detail::FlowSwitches switches)
+                           std::vector<char> balloon_phase, FlowConstraints constraints, detail::FlowSwitches switches)
     : V_(V),
       F_(F),
       ops_(ops),
@@ -110,7 +109,8 @@ double LevelSetFlow::automatic_time_step() const {
   // The paper's rule needs the total curve length: about one mean edge per face where phases meet.
   int crossed = 0;
   for (Eigen::Index f = 0; f < F_.rows(); ++f)
-    crossed += vertex_phases_(F_(f, 0)) != vertex_phases_(F_(f, 1)) || vertex_phases_(F_(f, 1)) != vertex_phases_(F_(f, 2));
+    crossed +=
+        vertex_phases_(F_(f, 0)) != vertex_phases_(F_(f, 1)) || vertex_phases_(F_(f, 1)) != vertex_phases_(F_(f, 2));
   const double length = crossed * mean_edge_;
   return std::min(length * length / 100, options_.explicit_stability * stable);
 }

@@ -108,9 +108,9 @@ Solution solve(const LocalPoints& p, const LocalFit& frame, double max_condition
   const auto phi_t = (qr.householderQ() * padded).eval();  // n x 2: phi_u^T, phi_v^T
   // Eq. 6 with f_u = phi_u f, f_v = phi_v f: W_grad = ((G chi_u - F chi_v) phi_u + (E chi_v - F chi_u) phi_v) / det
   weights->resize(3 * static_cast<size_t>(n));
-  Eigen::Map<Eigen::Matrix3Xd>(weights->data(), 3, n) =
-      ((I.G * chi_u - I.F * chi_v) * phi_t.col(0).transpose() + (I.E * chi_v - I.F * chi_u) * phi_t.col(1).transpose()) /
-      I.det;
+  Eigen::Map<Eigen::Matrix3Xd>(weights->data(), 3, n) = ((I.G * chi_u - I.F * chi_v) * phi_t.col(0).transpose() +
+                                                         (I.E * chi_v - I.F * chi_u) * phi_t.col(1).transpose()) /
+                                                        I.det;
   return out;
 }
 

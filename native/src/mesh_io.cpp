@@ -2,8 +2,8 @@
 #include "segrefine/mesh_io.h"
 
 #include <CGAL/IO/polygon_soup_io.h>
-#include <CGAL/assertions_behaviour.h>
 #include <CGAL/Simple_cartesian.h>
+#include <CGAL/assertions_behaviour.h>
 
 #include <algorithm>
 #include <array>
@@ -142,11 +142,10 @@ void read_mesh(const std::string& path, Vertices& V, Faces& F) {
   for (const auto& polygon : polygons) corners += polygon.size();
   if (static_cast<long long>(points.size()) != listed.vertices ||
       static_cast<long long>(polygons.size()) != listed.polygons || static_cast<long long>(corners) != listed.corners)
-    fail(path, "CGAL's reader read " + std::to_string(points.size()) + " vertices, " +
-                   std::to_string(polygons.size()) + " faces and " + std::to_string(corners) +
-                   " corners where the file lists " + std::to_string(listed.vertices) + ", " +
-                   std::to_string(listed.polygons) + " and " + std::to_string(listed.corners) +
-                   (ext == "obj" ? " (OBJ corners separated by tabs?)" : ""));
+    fail(path, "CGAL's reader read " + std::to_string(points.size()) + " vertices, " + std::to_string(polygons.size()) +
+                   " faces and " + std::to_string(corners) + " corners where the file lists " +
+                   std::to_string(listed.vertices) + ", " + std::to_string(listed.polygons) + " and " +
+                   std::to_string(listed.corners) + (ext == "obj" ? " (OBJ corners separated by tabs?)" : ""));
 
   std::size_t triangle_count = 0;
   for (std::size_t p = 0; p < polygons.size(); ++p) {

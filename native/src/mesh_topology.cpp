@@ -1,7 +1,7 @@
 #include "segrefine/mesh_topology.h"
 
-#include <algorithm>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <sstream>

@@ -34,8 +34,9 @@ template <class Access>
 OptionSchema field(const char* name, const char* flag, const char* metavar, Limits limits, std::string help,
                    Access access) {
   using T = std::decay_t<decltype(access(std::declval<RefineOptions&>()))>;
-  const OptionType type =
-      std::is_same_v<T, bool> ? OptionType::Bool : std::is_same_v<T, int> ? OptionType::Int : OptionType::Number;
+  const OptionType type = std::is_same_v<T, bool>  ? OptionType::Bool
+                          : std::is_same_v<T, int> ? OptionType::Int
+                                                   : OptionType::Number;
   OptionSchema o = described(name, flag, metavar, type, limits, std::move(help));
   o.get = [access](const RefineOptions& r) { return OptionValue(std::in_place_type<T>, access(r)); };
   o.set = [access](RefineOptions& r, const OptionValue& v) { access(r) = std::get<T>(v); };
@@ -58,54 +59,66 @@ OptionSchema choice(const char* name, const char* flag, const char* metavar, std
 std::vector<OptionSchema> build_schema() {
   const OptionValue automatic_zero(0.0);
   std::vector<OptionSchema> s;
-  s.push_back(choice("criterion", "--criterion", "C",
-                     "what boundaries are attracted to (concavity: concave creases, the minima rule; colour: colour "
-                     "edges, needs colours; constriction: necks; custom: a given indicator, Python only)",
-                     criterion_names(), [](auto& o) -> auto& { return o.criterion; }));
-  s.push_back(choice("scheme", "--scheme", "S",
-                     "time stepping (explicit: clamped by the stability bound; semi_implicit: a sparse solve per "
-                     "step)",
-                     scheme_names(), [](auto& o) -> auto& { return o.flow.scheme; }));
-  s.push_back(choice("divergence", "", "",
-                     "discretisation of the curvature term (weak: P1 weak form, stable on any mesh; paper: Eq. 10, "
-                     "unstable on irregular meshes; reproduces the paper)",
-                     divergence_names(), [](auto& o) -> auto& { return o.flow.divergence; }));
-  s.push_back(field("band_rings", "--band", "K", {at_least(3)}, "narrow band around the curves, in rings",
-                    [](auto& o) -> auto& { return o.flow.band_rings; }));
-  s.push_back(field("reinit_interval", "--reinit", "K", {at_least(1)},
-                    "steps between reinitialisations to signed distances",
-                    [](auto& o) -> auto& { return o.flow.reinit_interval; }));
-  s.push_back(field("max_steps", "--max-steps", "N", {at_least(0), {}, OptionValue(-1)},
-                    "step cap, a safety net converging runs do not reach (automatic: " +
-                        std::to_string(kAutomaticExplicitSteps) + " explicit, " +
-                        std::to_string(kAutomaticSemiImplicitSteps) + " semi-implicit); 0 = no flow",
-                    [](auto& o) -> auto& { return o.flow.max_steps; }));
-  OptionSchema gamma = field("gamma", "--gamma", "G", {at_least(0), {}, automatic_zero},
-                             "scale of Eq. 5 (concavity or colour indicator); automatic is scale-free",
-                             [](auto& o) -> auto& { return o.concavity.gamma; });
+  s.push_back(choice(
+      "criterion", "--criterion", "C",
+      "what boundaries are attracted to (concavity: concave creases, the minima rule; colour: colour "
+      "edges, needs colours; constriction: necks; custom: a given indicator, Python only)",
+      criterion_names(), [](auto& o) -> auto& { return o.criterion; }));
+  s.push_back(choice(
+      "scheme", "--scheme", "S",
+      "time stepping (explicit: clamped by the stability bound; semi_implicit: a sparse solve per "
+      "step)",
+      scheme_names(), [](auto& o) -> auto& { return o.flow.scheme; }));
+  s.push_back(choice(
+      "divergence", "", "",
+      "discretisation of the curvature term (weak: P1 weak form, stable on any mesh; paper: Eq. 10, "
+      "unstable on irregular meshes; reproduces the paper)",
+      divergence_names(), [](auto& o) -> auto& { return o.flow.divergence; }));
+  s.push_back(field(
+      "band_rings", "--band", "K", {at_least(3)}, "narrow band around the curves, in rings",
+      [](auto& o) -> auto& { return o.flow.band_rings; }));
+  s.push_back(field(
+      "reinit_interval", "--reinit", "K", {at_least(1)}, "steps between reinitialisations to signed distances",
+      [](auto& o) -> auto& { return o.flow.reinit_interval; }));
+  s.push_back(field(
+      "max_steps", "--max-steps", "N", {at_least(0), {}, OptionValue(-1)},
+      "step cap, a safety net converging runs do not reach (automatic: " + std::to_string(kAutomaticExplicitSteps) +
+          " explicit, " + std::to_string(kAutomaticSemiImplicitSteps) + " semi-implicit); 0 = no flow",
+      [](auto& o) -> auto& { return o.flow.max_steps; }));
+  OptionSchema gamma = field(
+      "gamma", "--gamma", "G", {at_least(0), {}, automatic_zero},
+      "scale of Eq. 5 (concavity or colour indicator); automatic is scale-free",
+      [](auto& o) -> auto& { return o.concavity.gamma; });
   // One scale for both indicators: only the criterion's own is used.
   gamma.set = [](RefineOptions& o, const OptionValue& v) { o.concavity.gamma = o.colour.gamma = std::get<double>(v); };
   s.push_back(gamma);
-  s.push_back(field("balloon", "--balloon", "NU", {},
-                    "balloon force nu of Section 7.1: > 0 grows labelled segments, < 0 shrinks them",
-                    [](auto& o) -> auto& { return o.flow.balloon; }));
-  s.push_back(field("time_step", "--time-step", "DT", {at_least(0), {}, automatic_zero},
-                    "time step; automatic: from the stability bound", [](auto& o) -> auto& { return o.flow.time_step; }));
-  s.push_back(field("explicit_stability", "", "", {OptionLimit{0, false}, OptionLimit{1, true}},
-                    "the automatic explicit step as a fraction of its stability bound",
-                    [](auto& o) -> auto& { return o.flow.explicit_stability; }));
-  s.push_back(field("convergence_tolerance", "", "", {at_least(0)},
-                    "converged when no crossing moved more than this many mean edge lengths over two periods",
-                    [](auto& o) -> auto& { return o.flow.convergence_tolerance; }));
-  s.push_back(field("single_level_set", "--single-level-set", "", {},
-                    "the paper's single U with alternating signs (two-colourable segmentations only)",
-                    [](auto& o) -> auto& { return o.single_level_set; }));
-  s.push_back(field("keep_segments", "--keep-segments", "", {}, "no segment gives up its last vertex (none vanishes)",
-                    [](auto& o) -> auto& { return o.flow.keep_segments; }));
-  s.push_back(field("search_width", "--search-width", "W", {at_least(0)},
-                    "half-width of the search tube around each boundary, fraction of sqrt(area of the smaller "
-                    "segment); 0 = no search (the paper's flow)",
-                    [](auto& o) -> auto& { return o.search.width; }));
+  s.push_back(field(
+      "balloon", "--balloon", "NU", {},
+      "balloon force nu of Section 7.1: > 0 grows labelled segments, < 0 shrinks them",
+      [](auto& o) -> auto& { return o.flow.balloon; }));
+  s.push_back(field(
+      "time_step", "--time-step", "DT", {at_least(0), {}, automatic_zero},
+      "time step; automatic: from the stability bound", [](auto& o) -> auto& { return o.flow.time_step; }));
+  s.push_back(field(
+      "explicit_stability", "", "", {OptionLimit{0, false}, OptionLimit{1, true}},
+      "the automatic explicit step as a fraction of its stability bound",
+      [](auto& o) -> auto& { return o.flow.explicit_stability; }));
+  s.push_back(field(
+      "convergence_tolerance", "", "", {at_least(0)},
+      "converged when no crossing moved more than this many mean edge lengths over two periods",
+      [](auto& o) -> auto& { return o.flow.convergence_tolerance; }));
+  s.push_back(field(
+      "single_level_set", "--single-level-set", "", {},
+      "the paper's single U with alternating signs (two-colourable segmentations only)",
+      [](auto& o) -> auto& { return o.single_level_set; }));
+  s.push_back(field(
+      "keep_segments", "--keep-segments", "", {}, "no segment gives up its last vertex (none vanishes)",
+      [](auto& o) -> auto& { return o.flow.keep_segments; }));
+  s.push_back(field(
+      "search_width", "--search-width", "W", {at_least(0)},
+      "half-width of the search tube around each boundary, fraction of sqrt(area of the smaller "
+      "segment); 0 = no search (the paper's flow)",
+      [](auto& o) -> auto& { return o.search.width; }));
   // None = automatic_fidelity(criterion).
   OptionSchema fidelity = described("fidelity", "--fidelity", "L", OptionType::Number, {at_least(0), {}, OptionValue()},
                                     "weight of the area moved, fraction of 1 / tube half-width; automatic: the "
@@ -118,9 +131,10 @@ std::vector<OptionSchema> build_schema() {
     o.search.fidelity = std::holds_alternative<double>(v) ? std::optional<double>(std::get<double>(v)) : std::nullopt;
   };
   s.push_back(fidelity);
-  s.push_back(choice("colour_measure", "--colour-measure", "M",
-                     "colour feature (hue: the paper's, chroma-weighted; lab: full CIE Lab)", colour_measure_names(),
-                     [](auto& o) -> auto& { return o.colour.measure; }));
+  s.push_back(choice(
+      "colour_measure", "--colour-measure", "M",
+      "colour feature (hue: the paper's, chroma-weighted; lab: full CIE Lab)", colour_measure_names(),
+      [](auto& o) -> auto& { return o.colour.measure; }));
   return s;
 }
 

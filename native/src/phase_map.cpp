@@ -46,8 +46,8 @@ std::map<int, int> two_colouring(const MeshTopology& t, const IntVector& face_la
 // Single level set: each component of a colour takes the original label most of its (originally same-coloured)
 // vertices had; each curve side the label of a vertex of its first crossed face on that side.
 void single_level_set_labels(const PhaseMap& map, const Faces& F, const MeshTopology& t, const IntVector& phases,
-                             const IntVector& face_phases, const IntVector& initial_vertex_labels,
-                             ZeroLevelSet& curves, RefineResult& result) {
+                             const IntVector& face_phases, const IntVector& initial_vertex_labels, ZeroLevelSet& curves,
+                             RefineResult& result) {
   std::vector<int> count;
   const IntVector component = label_components(t, phases, count);
   std::map<int, std::map<int, int>> votes;
@@ -55,9 +55,8 @@ void single_level_set_labels(const PhaseMap& map, const Faces& F, const MeshTopo
     if (map.phase_of_label.at(initial_vertex_labels(v)) == phases(v)) ++votes[component(v)][initial_vertex_labels(v)];
   std::map<int, int> label_of_component;
   for (const auto& [c, count] : votes)
-    label_of_component[c] = std::max_element(count.begin(), count.end(), [](auto& a, auto& b) {
-                              return a.second < b.second;
-                            })->first;
+    label_of_component[c] =
+        std::max_element(count.begin(), count.end(), [](auto& a, auto& b) { return a.second < b.second; })->first;
   for (int v = 0; v < t.num_vertices; ++v) {
     auto it = label_of_component.find(component(v));
     result.vertex_labels(v) = it != label_of_component.end() ? it->second : initial_vertex_labels(v);
@@ -101,8 +100,10 @@ void keep_a_face_per_phase(const MeshTopology& t, const Faces& F, const LevelSet
 
 std::vector<char> PhaseMap::balloon_phases() const {
   std::vector<char> balloon(num_phases(), 1);
-  if (single_level_set) balloon[1] = 0;
-  else if (unlabelled_phase() >= 0) balloon[unlabelled_phase()] = 0;
+  if (single_level_set)
+    balloon[1] = 0;
+  else if (unlabelled_phase() >= 0)
+    balloon[unlabelled_phase()] = 0;
   return balloon;
 }
 

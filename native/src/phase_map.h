@@ -14,8 +14,8 @@ namespace segrefine {
 
 struct PhaseMap {
   bool single_level_set = false;
-  std::vector<int> labels;           // the input's labels, increasing (one phase each unless single_level_set)
-  std::vector<int> label_of_phase;   // single_level_set: {0, 1}, the colours
+  std::vector<int> labels;          // the input's labels, increasing (one phase each unless single_level_set)
+  std::vector<int> label_of_phase;  // single_level_set: {0, 1}, the colours
   std::map<int, int> phase_of_label;
   int num_phases() const { return static_cast<int>(label_of_phase.size()); }
   // The phases the balloon acts on: every labelled segment (it grows them into unlabelled space), or colour 0.

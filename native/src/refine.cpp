@@ -61,7 +61,7 @@ DifferentialOperators set_up(const Vertices& V, const Faces& F, const IntVector&
       build_operators(V, F, {}, OperatorOptions{paper || options.criterion == Criterion::Colour, paper});
   check_labels(face_labels, ops.topology.num_faces);
   RefineReport& report = result.report;
-  report.max_steps = options.flow.max_steps >= 0 ? options.flow.max_steps
+  report.max_steps = options.flow.max_steps >= 0               ? options.flow.max_steps
                      : options.flow.scheme == Scheme::Explicit ? kAutomaticExplicitSteps
                                                                : kAutomaticSemiImplicitSteps;
   result.indicator = indicator_for(V, F, ops, options, report.gamma);
@@ -97,8 +97,9 @@ SearchResult search_stage(const Vertices& V, const Faces& F, const MeshTopology&
 // much of the mesh.
 ZeroLevelSet current_curves(const Vertices& V, const Faces& F, const MeshTopology& t, const LevelSetFlow& flow) {
   const bool small_band = 4 * static_cast<int64_t>(flow.band_size()) < t.num_vertices;
-  return extract_zero_level_set(V, F, t, flow.vertex_phases(), [&](int v, int phase) { return flow.phi(v, phase); },
-                                small_band ? &flow.band_vertices() : nullptr);
+  return extract_zero_level_set(
+      V, F, t, flow.vertex_phases(), [&](int v, int phase) { return flow.phi(v, phase); },
+      small_band ? &flow.band_vertices() : nullptr);
 }
 
 // Algorithm 1, Steps 2-5, from the flow's initial curves: steps in periods of reinit_interval (or until a band is
@@ -172,9 +173,9 @@ std::vector<int> flow_loop(const Vertices& V, const Faces& F, const MeshTopology
 // map.labels; then the segments too small to own a vertex (numerical note 8b), gone before the flow starts.
 // vanished_at (per phase = per label; empty in single level set mode, whose phases are colours): the step at which
 // a segment was first seen empty, else the last step.
-std::vector<TopologyEvent> topology_events(const MeshTopology& t, const PhaseMap& map,
-                                           const IntVector& labels_before, const IntVector& labels_after,
-                                           const std::vector<int>& vanished_at, int last_step) {
+std::vector<TopologyEvent> topology_events(const MeshTopology& t, const PhaseMap& map, const IntVector& labels_before,
+                                           const IntVector& labels_after, const std::vector<int>& vanished_at,
+                                           int last_step) {
   std::map<int, int> index;
   for (size_t i = 0; i < map.labels.size(); ++i) index[map.labels[i]] = static_cast<int>(i);
   auto components = [&](const IntVector& labels) {
@@ -208,8 +209,7 @@ std::vector<TopologyEvent> topology_events(const MeshTopology& t, const PhaseMap
 
 double curve_energy(const ZeroLevelSet& curves, const Faces& F, const Vector& g) {
   auto g_at = [&](const CurvePoint& p) {
-    return p.barycentric(0) * g(F(p.face, 0)) + p.barycentric(1) * g(F(p.face, 1)) +
-           p.barycentric(2) * g(F(p.face, 2));
+    return p.barycentric(0) * g(F(p.face, 0)) + p.barycentric(1) * g(F(p.face, 1)) + p.barycentric(2) * g(F(p.face, 2));
   };
   double J = 0;
   for (const auto& c : curves.curves) {
@@ -223,9 +223,7 @@ double curve_energy(const ZeroLevelSet& curves, const Faces& F, const Vector& g)
   return J;
 }
 
-double automatic_fidelity(Criterion criterion) {
-  return criterion == Criterion::Constriction ? 0.02 : 0.4;
-}
+double automatic_fidelity(Criterion criterion) { return criterion == Criterion::Constriction ? 0.02 : 0.4; }
 
 RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_labels, const RefineOptions& options) {
   return detail::refine(V, F, face_labels, options, {});
@@ -258,10 +256,10 @@ RefineResult detail::refine(const Vertices& V, const Faces& F, const IntVector& 
                     std::move(constraints), switches.flow);
   const ZeroLevelSet initial_curves = current_curves(V, F, t, flow);
   // The input's boundaries: through the midpoints of the edges whose ends differ, as the flow would start from them.
-  report.energy_before = curve_energy(
-      extract_zero_level_set(V, F, t, input_phases,
-                             [&](int v, int phase) { return input_phases(v) == phase ? -1.0 : 1.0; }),
-      F, g);
+  report.energy_before =
+      curve_energy(extract_zero_level_set(V, F, t, input_phases,
+                                          [&](int v, int phase) { return input_phases(v) == phase ? -1.0 : 1.0; }),
+                   F, g);
   report.time_step = flow.time_step();
   report.mean_edge_length = flow.mean_edge_length();
   report.max_band_size = flow.band_size();

@@ -1,7 +1,6 @@
 #include "segrefine/report_json.h"
 
 #include <iterator>
-
 #include <nlohmann/json.hpp>
 
 namespace segrefine {

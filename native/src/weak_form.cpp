@@ -1,7 +1,6 @@
 #include "weak_form.h"
 
 #include <Eigen/Geometry>
-
 #include <stdexcept>
 
 namespace segrefine {
@@ -15,9 +14,9 @@ double hat_gradients(const Vertices& V, const Faces& F, int f, Vec3 basis[3]) {
   return area;
 }
 
-void build_weak_faces(const Vertices& V, const Faces& F, const MeshTopology& t, const Vector& g,
-                      const FlowBand& band, const std::vector<int>& local_index, std::vector<int>& face_index,
-                      const Vector* mass_scale, WeakFaces& faces) {
+void build_weak_faces(const Vertices& V, const Faces& F, const MeshTopology& t, const Vector& g, const FlowBand& band,
+                      const std::vector<int>& local_index, std::vector<int>& face_index, const Vector* mass_scale,
+                      WeakFaces& faces) {
   std::vector<int> ids;
   for (int i = 0; i < band.updated_rows; ++i)
     for (int f : t.vertex_faces[band.vertices[i]])

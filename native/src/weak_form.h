@@ -29,9 +29,9 @@ struct WeakFaces {
 
 // The faces of `band` (built with local_index, vertex -> local index); face_index is #F scratch, all -1, left so.
 // mass_scale: #V factors of the lumped masses (selective mass scaling), or null.
-void build_weak_faces(const Vertices& V, const Faces& F, const MeshTopology& t, const Vector& g,
-                      const FlowBand& band, const std::vector<int>& local_index, std::vector<int>& face_index,
-                      const Vector* mass_scale, WeakFaces& faces);
+void build_weak_faces(const Vertices& V, const Faces& F, const MeshTopology& t, const Vector& g, const FlowBand& band,
+                      const std::vector<int>& local_index, std::vector<int>& face_index, const Vector* mass_scale,
+                      WeakFaces& faces);
 
 // |grad phi| at each updated row i: the area-weighted mean of the face gradients' Q around it (first order, like
 // the P1 flux). A harmonic mean (the lumped mass of Walkington's scheme) is smaller wherever a face straddles a

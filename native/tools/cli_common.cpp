@@ -1,5 +1,6 @@
 #include "cli_common.h"
 
+#include <CLI/CLI.hpp>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -8,8 +9,6 @@
 #include <limits>
 #include <memory>
 #include <stdexcept>
-
-#include <CLI/CLI.hpp>
 
 namespace segrefine::cli {
 namespace {
@@ -59,8 +58,9 @@ std::unique_ptr<CLI::App> make_app(const CommandSpec& command, Occurrences& seen
     if (spec.value_count == 0)
       option->expected(0)->type_name("");
     else
-      option->expected(0, spec.value_count < 0 ? -1 : 1)->allow_extra_args(spec.value_count < 0)->type_name(
-          spec.value_name);
+      option->expected(0, spec.value_count < 0 ? -1 : 1)
+          ->allow_extra_args(spec.value_count < 0)
+          ->type_name(spec.value_name);
   }
   return app;
 }
@@ -86,7 +86,8 @@ ParsedArgs parse_args(int argc, char** argv, const CommandSpec& command) {
   }
   const std::vector<std::string> extra = app->remaining();
   for (const std::string& arg : extra)
-    if (looks_like_option(arg)) throw std::invalid_argument("unknown option " + arg.substr(0, arg.find('=')) + " (see --help)");
+    if (looks_like_option(arg))
+      throw std::invalid_argument("unknown option " + arg.substr(0, arg.find('=')) + " (see --help)");
   for (const auto& spec : command.options) {
     const auto it = seen.find(spec.name);
     if (it == seen.end()) continue;

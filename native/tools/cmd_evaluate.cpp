@@ -1,9 +1,8 @@
 // segrefine evaluate MESH --labels A.seg --truth B.seg [C.seg ...]: Princeton metrics of A against each reference.
 #include <iostream>
 #include <limits>
-#include <vector>
-
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "cli_common.h"
 #include "commands.h"
@@ -53,11 +52,8 @@ int run_evaluate(int argc, char** argv) {
   for (std::size_t k = 0; k < mean.size(); ++k)
     means[mean[k].first] = counted[k] ? mean[k].second / counted[k] : std::numeric_limits<double>::quiet_NaN();
   means["CD_references"] = counted[0];
-  const nlohmann::ordered_json out = {{"mesh", mesh_path},
-                                      {"faces", F.rows()},
-                                      {"labels", labels_path},
-                                      {"references", references},
-                                      {"mean", means}};
+  const nlohmann::ordered_json out = {
+      {"mesh", mesh_path}, {"faces", F.rows()}, {"labels", labels_path}, {"references", references}, {"mean", means}};
   std::cout << out.dump(2) << "\n";
   return 0;
 }

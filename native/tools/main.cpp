@@ -22,7 +22,8 @@ const Command kCommands[] = {
     {"refine", segrefine::cli::run_refine, "refine a segmentation: labels, curves through faces, JSON report"},
     {"segment", segrefine::cli::run_segment, "automatic initial segmentation (CGAL shape diameter function)"},
     {"evaluate", segrefine::cli::run_evaluate, "Princeton benchmark metrics against reference segmentations, JSON"},
-    {"cut", segrefine::cli::run_cut, "refine, then cut the mesh along the curves: labelled mesh and one mesh per segment"},
+    {"cut", segrefine::cli::run_cut,
+     "refine, then cut the mesh along the curves: labelled mesh and one mesh per segment"},
 };
 
 void print_usage(std::FILE* to) {

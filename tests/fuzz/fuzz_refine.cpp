@@ -10,8 +10,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <set>
-#include <string>
 #include <stdexcept>
+#include <string>
 
 #include "segrefine/refine.h"
 #include "test_meshes.h"

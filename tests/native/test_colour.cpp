@@ -27,8 +27,8 @@ TEST(Colour, SceneLinearToSrgb) {
   const Colours s = linear_to_srgb(linear);
   EXPECT_NEAR(s(0, 0), 0.0, 1e-12);
   EXPECT_NEAR(s(1, 1), 1.0, 1e-12);
-  EXPECT_NEAR(s(2, 0), 0.5, 1e-5);       // linear 0.214 is sRGB 0.5
-  EXPECT_NEAR(s(2, 1), 0.04045, 1e-5);   // the two branches meet
+  EXPECT_NEAR(s(2, 0), 0.5, 1e-5);      // linear 0.214 is sRGB 0.5
+  EXPECT_NEAR(s(2, 1), 0.04045, 1e-5);  // the two branches meet
 }
 
 TEST(Colour, IndicatorIsLowOnlyAtTheColourEdge) {
@@ -37,8 +37,10 @@ TEST(Colour, IndicatorIsLowOnlyAtTheColourEdge) {
   for (ColourMeasure measure : {ColourMeasure::Hue, ColourMeasure::Lab}) {
     Colours c(m.V.rows(), 3);
     for (Eigen::Index v = 0; v < m.V.rows(); ++v) {
-      if (m.V(v, 0) < 0.5) c.row(v) << 0.9, 0.1, 0.1;
-      else c.row(v) << 0.1, 0.2, 0.9;
+      if (m.V(v, 0) < 0.5)
+        c.row(v) << 0.9, 0.1, 0.1;
+      else
+        c.row(v) << 0.1, 0.2, 0.9;
     }
     ColourOptions options;
     options.measure = measure;

@@ -63,8 +63,7 @@ TEST(Concavity, ScaleFreeAutomaticGamma) {
 TEST(Concavity, NonOrientableMeshIsAClearError) {
   const auto moebius = test_meshes::parametric(40, 4, true, true, false, [](double s, double t) {
     const double a = 2 * M_PI * s, w = 0.3 * (t - 0.5);
-    return Vec3((1 + w * std::cos(a / 2)) * std::cos(a), (1 + w * std::cos(a / 2)) * std::sin(a),
-                w * std::sin(a / 2));
+    return Vec3((1 + w * std::cos(a / 2)) * std::cos(a), (1 + w * std::cos(a / 2)) * std::sin(a), w * std::sin(a / 2));
   });
   const auto ops = build_operators(moebius.V, moebius.F);
   try {

@@ -32,8 +32,7 @@ double mean_edge(const test_meshes::Mesh& m) {
 // Latitude of the wavy colour boundary on the unit sphere at longitude a.
 double wave(double a) { return 0.15 * std::sin(3 * a); }
 
-Colours paint(const test_meshes::Mesh& m, const std::function<bool(const Vec3&)>& first, const Vec3& a,
-              const Vec3& b) {
+Colours paint(const test_meshes::Mesh& m, const std::function<bool(const Vec3&)>& first, const Vec3& a, const Vec3& b) {
   Colours c(m.V.rows(), 3);
   for (Eigen::Index v = 0; v < m.V.rows(); ++v) c.row(v) = first(m.V.row(v)) ? a : b;
   return c;
@@ -45,8 +44,9 @@ Colours paint(const test_meshes::Mesh& m, const std::function<bool(const Vec3&)>
 TEST(Criteria, ColourBoundaryOnSphereBothMeasures) {
   const auto m = test_meshes::icosphere(5);
   const double h = mean_edge(m);
-  const Colours colours = paint(m, [](const Vec3& p) { return p.z() > wave(std::atan2(p.y(), p.x())); },
-                                Vec3(0.85, 0.2, 0.15), Vec3(0.15, 0.35, 0.85));
+  const Colours colours = paint(
+      m, [](const Vec3& p) { return p.z() > wave(std::atan2(p.y(), p.x())); }, Vec3(0.85, 0.2, 0.15),
+      Vec3(0.15, 0.35, 0.85));
   const IntVector region = label_faces(m, [](const Vec3& c) { return c.z() > 0.85 * c.norm() ? 0 : -1; });
   for (ColourMeasure measure : {ColourMeasure::Hue, ColourMeasure::Lab}) {
     RefineOptions options;
@@ -108,8 +108,9 @@ TEST(Criteria, ColourOnKleinBottle) {
   });
   const double h = mean_edge(m);
   // Colour by angle around the z axis: red for angles in (-1, 1) radians.
-  const Colours colours = paint(m, [](const Vec3& p) { return std::abs(std::atan2(p.y(), p.x())) < 1.0; },
-                                Vec3(0.85, 0.15, 0.1), Vec3(0.1, 0.6, 0.3));
+  const Colours colours = paint(
+      m, [](const Vec3& p) { return std::abs(std::atan2(p.y(), p.x())) < 1.0; }, Vec3(0.85, 0.15, 0.1),
+      Vec3(0.1, 0.6, 0.3));
   const IntVector labels = label_faces(m, [](const Vec3& c) {
     const double a = std::atan2(c.y(), c.x());
     return std::abs(a) < 0.6 + 0.15 * std::sin(9 * c.z() + 3 * a) ? 0 : -1;  // the rest unlabelled
@@ -136,9 +137,8 @@ namespace {
 test_meshes::Mesh two_necks(int around, int rings, double noise, unsigned seed) {
   auto m = flow_meshes::revolution(around, rings, [](double s) {
     const double z = 3 * s - 1.5;
-    return Eigen::Vector2d(1 - 0.55 * std::exp(-(z + 0.6) * (z + 0.6) / 0.08) -
-                               0.4 * std::exp(-(z - 0.6) * (z - 0.6) / 0.08),
-                           z);
+    return Eigen::Vector2d(
+        1 - 0.55 * std::exp(-(z + 0.6) * (z + 0.6) / 0.08) - 0.4 * std::exp(-(z - 0.6) * (z - 0.6) / 0.08), z);
   });
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-noise, noise);

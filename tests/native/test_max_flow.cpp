@@ -41,9 +41,12 @@ TEST(MinCut, MatchesExhaustiveSearchOnRandomGraphs) {
         if (capacity(rng) < 0.45) g.links.emplace_back(a, b, capacity(rng));
     for (int v = 0; v < g.n; ++v) {
       const double r = capacity(rng);
-      if (r < 0.3) g.source[v] = capacity(rng);
-      else if (r < 0.6) g.sink[v] = capacity(rng);
-      else if (r < 0.7) g.source[v] = capacity(rng), g.sink[v] = capacity(rng);  // both: partly straight through
+      if (r < 0.3)
+        g.source[v] = capacity(rng);
+      else if (r < 0.6)
+        g.sink[v] = capacity(rng);
+      else if (r < 0.7)
+        g.source[v] = capacity(rng), g.sink[v] = capacity(rng);  // both: partly straight through
     }
     MinCut cut(g.n);
     for (const auto& [a, b, w] : g.links) cut.add_link(a, b, w);

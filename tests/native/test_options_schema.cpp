@@ -1,5 +1,3 @@
-#include "segrefine/options_schema.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "segrefine/options_schema.h"
 #include "segrefine/report_json.h"
 
 namespace segrefine {

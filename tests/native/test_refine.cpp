@@ -145,9 +145,7 @@ TEST(Refine, JaggedBoundaryMovesOntoConcaveCrease) {
   no_flow.flow.max_steps = 0;
   no_flow.search.width = 0;  // the input's boundary itself
   const RefineResult start = refine(m.V, m.F, labels, no_flow);
-  const auto crease_distance = [](const Vec3& p) {
-    return Eigen::Vector2d(p.head<2>().norm() - 0.5, p.z()).norm();
-  };
+  const auto crease_distance = [](const Vec3& p) { return Eigen::Vector2d(p.head<2>().norm() - 0.5, p.z()).norm(); };
   const Stats s = distances(r.curves, crease_distance);
   EXPECT_LT(s.mean, 0.5 * h) << "mean distance to the crease, in edge lengths: " << s.mean / h;
   EXPECT_LT(total_length(r.curves), total_length(start.curves)) << "shorter";
@@ -171,13 +169,13 @@ TEST(Refine, GoodBoundaryOnCreaseStays) {
     return Eigen::Vector2d(0.5, a - 1.5);
   });
   const double h = 0.025;
-  const IntVector labels = label_faces(m, [](const Vec3& c) { return (c.z() > 0 && c.head<2>().norm() < 0.75) ? 1 : 0; });
+  const IntVector labels =
+      label_faces(m, [](const Vec3& c) { return (c.z() > 0 && c.head<2>().norm() < 0.75) ? 1 : 0; });
   RefineOptions options;
   options.flow.max_steps = 1000;
   const RefineResult r = refine(m.V, m.F, labels, options);
-  const Stats s = distances(r.curves, [](const Vec3& p) {
-    return Eigen::Vector2d(p.head<2>().norm() - 0.5, p.z()).norm();
-  });
+  const Stats s =
+      distances(r.curves, [](const Vec3& p) { return Eigen::Vector2d(p.head<2>().norm() - 0.5, p.z()).norm(); });
   EXPECT_LT(s.max, 0.5 * h);
 }
 
@@ -262,8 +260,8 @@ TEST(Refine, SplitAndMerge) {
   const auto m = square_grid(60, 1.0);
   // Two discs of radius 0.3 joined by a thin bar: curvature flow pinches the bar.
   const IntVector dumbbell = label_faces(m, [](const Vec3& c) {
-    const bool discs = (c.head<2>() - Eigen::Vector2d(-0.5, 0)).norm() < 0.3 ||
-                       (c.head<2>() - Eigen::Vector2d(0.5, 0)).norm() < 0.3;
+    const bool discs =
+        (c.head<2>() - Eigen::Vector2d(-0.5, 0)).norm() < 0.3 || (c.head<2>() - Eigen::Vector2d(0.5, 0)).norm() < 0.3;
     return (discs || (std::abs(c.y()) < 0.04 && std::abs(c.x()) < 0.5)) ? 1 : 0;
   });
   RefineOptions options;
@@ -284,7 +282,9 @@ TEST(Refine, SplitAndMerge) {
   // Two discs 1.5 edges apart, grown towards each other by the balloon force: they merge into one.
   const IntVector pair = label_faces(m, [](const Vec3& c) {
     return ((c.head<2>() - Eigen::Vector2d(-0.2, 0)).norm() < 0.17 ||
-            (c.head<2>() - Eigen::Vector2d(0.2, 0)).norm() < 0.17) ? 1 : 0;
+            (c.head<2>() - Eigen::Vector2d(0.2, 0)).norm() < 0.17)
+               ? 1
+               : 0;
   });
   RefineOptions grow = options;
   grow.flow.balloon = 0.0;
@@ -293,7 +293,7 @@ TEST(Refine, SplitAndMerge) {
   // The balloon grows phase 1 and 0 alike unless one is unlabelled: make the outside unlabelled (-1).
   IntVector pair_unlabelled = pair;
   for (Eigen::Index f = 0; f < pair.size(); ++f) pair_unlabelled(f) = pair(f) == 1 ? 1 : -1;
-  grow.flow.balloon = 30.0;  // against phase -1 the front moves at nu / 2: outgrows the curvature 1 / 0.17
+  grow.flow.balloon = 30.0;   // against phase -1 the front moves at nu / 2: outgrows the curvature 1 / 0.17
   grow.flow.max_steps = 220;  // t = 0.022
   const RefineResult merged = refine(m.V, m.F, pair_unlabelled, grow);
   EXPECT_EQ(merged.curves.curves.size(), 1u);

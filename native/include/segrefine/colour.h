@@ -37,7 +37,8 @@ struct ColourOptions {
 // g = 1 / (1 + (|grad I| / gamma)^n), |grad I| the Frobenius norm of the surface gradient (our W_grad) of the
 // feature channels. Automatic gamma: a fifth of the median of |grad I| over the vertices where it exceeds 1% of its
 // maximum (colour edges are thin, so a percentile over all vertices would see none), or g = 1 everywhere when the
-// colour changes by less than 1e-3 per edge anywhere (uniform colour, or grey under the hue measure); it scales with 1 / mesh size as the gradient does, so a rescaled mesh gives the same g.
+// colour changes by less than 1e-3 per edge anywhere (uniform colour, or grey under the hue measure); it scales with 1
+// / mesh size as the gradient does, so a rescaled mesh gives the same g.
 Vector colour_indicator(const Vertices& V, const DifferentialOperators& ops, const Colours& vertex_colours,
                         const ColourOptions& options, double* gamma_used = nullptr);
 

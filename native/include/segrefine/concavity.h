@@ -14,11 +14,10 @@ std::vector<int> outward_face_orientation(const Vertices& V, const Faces& F, con
 // Minimal principal curvature per vertex w.r.t. outward normals: negative in concave regions (a crease where two
 // cylinders meet), positive everywhere on a sphere. Smoothed by `smoothing_iterations` passes of 1-ring averaging,
 // since raw fitted curvature is noisy and noise must not attract the curves.
-Vector min_curvature(const Vertices& V, const Faces& F, const DifferentialOperators& ops,
-                     int smoothing_iterations = 2);
+Vector min_curvature(const Vertices& V, const Faces& F, const DifferentialOperators& ops, int smoothing_iterations = 2);
 
 struct ConcavityOptions {
-  double gamma = 0.0;  // Eq. 5 scale; 0 = automatic (see concavity_indicator)
+  double gamma = 0.0;     // Eq. 5 scale; 0 = automatic (see concavity_indicator)
   double exponent = 2.0;  // n of Eq. 5 (the paper uses 2)
   int smoothing_iterations = 2;
 };

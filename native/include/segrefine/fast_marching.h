@@ -31,7 +31,7 @@ struct FastMarchingWorkspace {
   // One entry per entry of t.vertex_faces: the march reads a vertex's faces from one run of memory instead of
   // gathering F, V, face_edges and edge_faces rows from all over the mesh.
   std::unique_ptr<FanFace[]> fan;
-  std::vector<char> fan_built;  // #V: the vertex's entries of fan are filled
+  std::vector<char> fan_built;      // #V: the vertex's entries of fan are filled
   const Vertices* fan_V = nullptr;  // the mesh the table was built from
   const Faces* fan_F = nullptr;
   const MeshTopology* fan_t = nullptr;

@@ -48,9 +48,9 @@ struct FlowOptions {
   // bounds on the P1 Laplacian's eigenvalues. Explicit: the paper's rule (1/100 of the squared total curve length)
   // clamped to explicit_stability * dt_stable; the stiffer vertices (slivers) get their lumped mass scaled so that
   // every vertex is stable: they move slower, the steady state is the same. A given time_step is used as is, with no
-  // mass scaling (exact transients, e.g. curve-shortening rates; the step must then be stable). Semi-implicit: semi_implicit_scale *
-  // dt_stable (stable at any step, but the linearised scheme moves strongly curved fronts too slowly and merges
-  // fronts two edges apart at long steps).
+  // mass scaling (exact transients, e.g. curve-shortening rates; the step must then be stable). Semi-implicit:
+  // semi_implicit_scale * dt_stable (stable at any step, but the linearised scheme moves strongly curved fronts too
+  // slowly and merges fronts two edges apart at long steps).
   double time_step = 0;
   double explicit_stability = 0.9;
   double semi_implicit_scale = 10.0;
@@ -192,7 +192,7 @@ class LevelSetFlow {
 
   // Per-vertex (band, local index) entries of the vertices in some band (CSR over band_vertices_).
   std::vector<int> band_vertices_, entry_offset_, entry_band_, entry_local_;
-  std::vector<int> band_slot_;  // #V: position in band_vertices_, -1 outside every band
+  std::vector<int> band_slot_;       // #V: position in band_vertices_, -1 outside every band
   std::vector<char> mirrored_slot_;  // per band vertex: its higher phase's row is mirrored (share_interfaces)
 
   // Scratch of size #V, reset after each use so that per-call work stays proportional to the band.
@@ -200,8 +200,8 @@ class LevelSetFlow {
   std::vector<char> active_;
   Vector phi_scratch_, distance_scratch_;
   std::vector<int> touched_;
-  std::vector<char> shared_;                          // #V scratch: vertices whose distance a lower phase gives
-  std::vector<std::pair<int, int>> frozen_;           // (local index, entry of the lower phase) of those vertices
+  std::vector<char> shared_;                 // #V scratch: vertices whose distance a lower phase gives
+  std::vector<std::pair<int, int>> frozen_;  // (local index, entry of the lower phase) of those vertices
   std::vector<std::pair<int, double>> seeds_;
   FastMarchingWorkspace fmm_workspace_;
   std::vector<std::pair<int, int>> changed_;  // (vertex, new phase) found by a projection

@@ -38,9 +38,7 @@ struct Adjacency {
   std::vector<int> indices;
 
   size_t size() const { return offsets.size() - 1; }
-  IndexRange operator[](size_t i) const {
-    return {indices.data() + offsets[i], indices.data() + offsets[i + 1]};
-  }
+  IndexRange operator[](size_t i) const { return {indices.data() + offsets[i], indices.data() + offsets[i + 1]}; }
 };
 
 // Connectivity of a validated edge-manifold triangle mesh. Face winding may be inconsistent (Moebius strip,

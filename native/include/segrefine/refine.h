@@ -72,7 +72,7 @@ struct RefineReport {
   double seconds_periods = 0;
   double seconds_bare_product = 0;  // one bare band operator pass, averaged like the steps; 0 unless measured
                                     // (detail::RefineSwitches)
-  int band_size = 0;  // vertices in the bands at the end (largest over the run in max_band_size)
+  int band_size = 0;                // vertices in the bands at the end (largest over the run in max_band_size)
   int max_band_size = 0;
   int reinitialisations = 0;
   int band_rebuilds = 0;         // phase bands built, the first builds included
@@ -83,10 +83,10 @@ struct RefineReport {
   int curve_count = 0;
   double curve_length = 0;
   int search_tubes = 0, search_faces_changed = 0, search_sweeps = 0;  // SearchResult's counts
-  double fidelity = 0;  // the fidelity used (the caller's, or automatic_fidelity)
+  double fidelity = 0;                         // the fidelity used (the caller's, or automatic_fidelity)
   double energy_before = 0, energy_after = 0;  // J of Eq. 2 over all curves (before: the input's boundaries)
   std::vector<double> energy_history;          // J after each reinitialisation period
-  std::vector<int> fit_kind_counts;             // vertices per FitKind
+  std::vector<int> fit_kind_counts;            // vertices per FitKind
   std::vector<TopologyEvent> events;
 };
 
