@@ -70,31 +70,38 @@ std::map<int, double> segment_depths(const Vertices& V, const Faces& F, const Me
   return depth;
 }
 
-}  // namespace
+// The input's areas: per face, and per label.
+struct Areas {
+  Vector face;
+  std::map<int, double> label;
+  double mesh = 0;
+};
 
-SearchResult search_boundaries(const Vertices& V, const Faces& F, const MeshTopology& t, const IntVector& face_labels,
-                               const Vector& g, const SearchOptions& options) {
-  // The limits of width and fidelity are validate()'s (options_schema.h); refine() resolves an automatic fidelity.
-  if (!options.fidelity) throw std::invalid_argument("search_boundaries needs a fidelity");
-  SearchResult result;
-  result.face_labels = face_labels;
-  if (options.width == 0) return result;
-
-  Vector face_area(t.num_faces);
-  std::map<int, double> label_area;
+Areas areas_of(const Vertices& V, const Faces& F, const MeshTopology& t, const IntVector& face_labels) {
+  Areas a;
+  a.face.resize(t.num_faces);
   for (int f = 0; f < t.num_faces; ++f) {
     const Vec3 p0 = V.row(F(f, 0)), p1 = V.row(F(f, 1)), p2 = V.row(F(f, 2));
-    face_area(f) = 0.5 * (p1 - p0).cross(p2 - p0).norm();
-    label_area[face_labels(f)] += face_area(f);
+    a.face(f) = 0.5 * (p1 - p0).cross(p2 - p0).norm();
+    a.label[face_labels(f)] += a.face(f);
   }
-  Vector edge_cost(t.edges.rows());
+  for (const auto& [label, area] : a.label) a.mesh += area;
+  return a;
+}
+
+// The length term of J per edge: |e| times g averaged over its ends.
+Vector edge_costs(const Vertices& V, const MeshTopology& t, const Vector& g) {
+  Vector cost(t.edges.rows());
   for (Eigen::Index e = 0; e < t.edges.rows(); ++e) {
     const int u = t.edges(e, 0), v = t.edges(e, 1);
-    edge_cost(e) = (V.row(u) - V.row(v)).norm() * 0.5 * (g(u) + g(v));
+    cost(e) = (V.row(u) - V.row(v)).norm() * 0.5 * (g(u) + g(v));
   }
-  const double h = mean_edge_length(V, t);
+  return cost;
+}
 
-  // The labelled boundaries of the input and the vertices on them.
+// The labelled boundaries of the input (label pairs, smaller first) and the vertices on each.
+std::map<std::pair<int, int>, std::vector<int>> interface_vertices(const MeshTopology& t,
+                                                                   const IntVector& face_labels) {
   std::map<std::pair<int, int>, std::vector<int>> seeds;
   for (Eigen::Index e = 0; e < t.edges.rows(); ++e) {
     const int f0 = t.edge_faces(e, 0), f1 = t.edge_faces(e, 1);
@@ -105,15 +112,19 @@ SearchResult search_boundaries(const Vertices& V, const Faces& F, const MeshTopo
     s.push_back(t.edges(e, 0));
     s.push_back(t.edges(e, 1));
   }
+  return seeds;
+}
 
+// One tube per labelled boundary, marking its vertices free in `result` with the tube's lambda as fidelity rate.
+std::vector<Tube> build_tubes(const Vertices& V, const Faces& F, const MeshTopology& t, const IntVector& face_labels,
+                              const Areas& area, double h, const SearchOptions& options, SearchResult& result) {
   // A tube stops kCoreRings short of a segment's depth, so every segment deeper than the vanishing depth keeps a
   // core the search and the flow cannot take: only small segments may vanish.
-  std::map<int, double> depth = segment_depths(V, F, t, face_labels);
-  double mesh_area = 0;
-  for (const auto& [label, area] : label_area) mesh_area += area;
-  const double vanishing = std::max(kVanishingDepth * std::sqrt(mesh_area), kVanishingDepthRings * h);
+  const std::map<int, double> depth = segment_depths(V, F, t, face_labels);
+  const double vanishing = std::max(kVanishingDepth * std::sqrt(area.mesh), kVanishingDepthRings * h);
   auto reach_into = [&](int label, double width) {
-    const double d = depth.count(label) ? depth[label] : 0.0;
+    const auto it = depth.find(label);
+    const double d = it == depth.end() ? 0.0 : it->second;
     return d > vanishing ? std::min(width, d - kCoreRings * h) : width;
   };
 
@@ -122,12 +133,12 @@ SearchResult search_boundaries(const Vertices& V, const Faces& F, const MeshTopo
   Vector distance = Vector::Constant(t.num_vertices, INFINITY);
   std::vector<int> reached;
   std::vector<Tube> tubes;
-  for (const auto& [pair, pair_seeds] : seeds) {
+  for (const auto& [pair, pair_seeds] : interface_vertices(t, face_labels)) {
     Tube tube;
     tube.a = pair.first;
     tube.b = pair.second;
-    const double width =
-        std::max(options.width * std::sqrt(std::min(label_area[tube.a], label_area[tube.b])), kMinimumTubeRings * h);
+    const double width = std::max(options.width * std::sqrt(std::min(area.label.at(tube.a), area.label.at(tube.b))),
+                                  kMinimumTubeRings * h);
     tube.lambda = *options.fidelity / width;
     const double reach_a = reach_into(tube.a, width), reach_b = reach_into(tube.b, width);
     auto in_pair = [&](int e) {
@@ -156,74 +167,123 @@ SearchResult search_boundaries(const Vertices& V, const Faces& F, const MeshTopo
     tube.faces.erase(std::unique(tube.faces.begin(), tube.faces.end()), tube.faces.end());
     tubes.push_back(std::move(tube));
   }
-  result.tubes = static_cast<int>(tubes.size());
+  return tubes;
+}
 
-  // Swap moves (each tube's two labels exchange faces by a minimum cut) until no face changes: every move lowers J.
+// Swap moves: each tube's two labels exchange faces by a minimum cut, until no face changes; every move lowers J.
+class SwapMoves {
+ public:
+  SwapMoves(const MeshTopology& t, const IntVector& input, const Vector& face_area, const Vector& edge_cost,
+            const std::vector<Tube>& tubes)
+      : t_(t),
+        input_(input),
+        face_area_(face_area),
+        edge_cost_(edge_cost),
+        tubes_(tubes),
+        node_(t.num_faces, -1),
+        changed_by_(t.num_faces, -1),
+        changed_at_(t.num_faces, -1),
+        solved_at_(tubes.size(), -1) {}
+
+  // Sweeps over the tubes until none changes a face (at most kMaxSearchSweeps); returns the sweeps made.
+  int run(IntVector& labels) {
+    int sweeps = 0;
+    for (int sweep = 0; sweep < kMaxSearchSweeps; ++sweep) {
+      ++sweeps;
+      int changed = 0;
+      for (size_t k = 0; k < tubes_.size(); ++k)
+        if (sweep == 0 || touched_by_others(k)) changed += solve(k, labels);
+      if (changed == 0) break;
+    }
+    return sweeps;
+  }
+
+ private:
   // A tube's cut depends only on the labels in and next to its tube, so a later sweep solves it again only if
   // another tube changed a face there since (its own changes leave its problem as it was).
-  IntVector& labels = result.face_labels;
-  std::vector<int> node(t.num_faces, -1), changed_by(t.num_faces, -1);
-  std::vector<long> changed_at(t.num_faces, -1), solved_at(tubes.size(), -1);
-  long clock = 0;
-  auto touched_by_others = [&](size_t k) {
-    for (int f : tubes[k].faces) {
-      if (changed_at[f] > solved_at[k] && changed_by[f] != static_cast<int>(k)) return true;
+  bool changed_by_other(int f, size_t k) const {
+    return f >= 0 && changed_at_[f] > solved_at_[k] && changed_by_[f] != static_cast<int>(k);
+  }
+  bool touched_by_others(size_t k) const {
+    for (int f : tubes_[k].faces) {
+      if (changed_by_other(f, k)) return true;
       for (int c = 0; c < 3; ++c) {
-        const int e = t.face_edges(f, c);
-        for (int s = 0; s < 2; ++s) {
-          const int g = t.edge_faces(e, s);
-          if (g >= 0 && changed_at[g] > solved_at[k] && changed_by[g] != static_cast<int>(k)) return true;
-        }
+        const int e = t_.face_edges(f, c);
+        if (changed_by_other(t_.edge_faces(e, 0), k) || changed_by_other(t_.edge_faces(e, 1), k)) return true;
       }
     }
     return false;
-  };
-  for (int sweep = 0; sweep < kMaxSearchSweeps; ++sweep) {
-    ++result.sweeps;
-    int changed = 0;
-    for (size_t k = 0; k < tubes.size(); ++k) {
-      const Tube& tube = tubes[k];
-      if (sweep > 0 && !touched_by_others(k)) continue;
-      std::vector<int> faces;
-      for (int f : tube.faces)
-        if (labels(f) == tube.a || labels(f) == tube.b) {
-          node[f] = static_cast<int>(faces.size());
-          faces.push_back(f);
-        }
-      MinCut cut(static_cast<int>(faces.size()));
-      for (size_t i = 0; i < faces.size(); ++i) {
-        const int f = faces[i];
-        for (int k = 0; k < 3; ++k) {
-          const int e = t.face_edges(f, k);
-          const int other = t.edge_faces(e, 0) == f ? t.edge_faces(e, 1) : t.edge_faces(e, 0);
-          if (other < 0) continue;
-          if (node[other] >= 0) {
-            if (other > f) cut.add_link(static_cast<int>(i), node[other], edge_cost(e));
-          } else if (labels(other) == tube.a) {
-            cut.add_source(static_cast<int>(i), edge_cost(e));
-          } else if (labels(other) == tube.b) {
-            cut.add_sink(static_cast<int>(i), edge_cost(e));
-          }
-        }
-        if (face_labels(f) == tube.a) cut.add_source(static_cast<int>(i), tube.lambda * face_area(f));
-        if (face_labels(f) == tube.b) cut.add_sink(static_cast<int>(i), tube.lambda * face_area(f));
-      }
-      cut.solve();
-      solved_at[k] = ++clock;
-      for (size_t i = 0; i < faces.size(); ++i) {
-        const int f = faces[i];
-        const int label = cut.on_source_side(static_cast<int>(i)) ? tube.a : tube.b;
-        if (label != labels(f)) {
-          ++changed;
-          changed_by[f] = static_cast<int>(k);
-          changed_at[f] = clock;
-        }
-        labels(f) = label;
-        node[f] = -1;
-      }
-    }
-    if (changed == 0) break;
   }
+
+  // The minimum cut of tube k's faces still labelled a or b: links across interior edges, the faces next to the
+  // tube as terminals, and the fidelity to the input labels. Returns the faces that changed label.
+  int solve(size_t k, IntVector& labels) {
+    const Tube& tube = tubes_[k];
+    std::vector<int> faces;
+    for (int f : tube.faces)
+      if (labels(f) == tube.a || labels(f) == tube.b) {
+        node_[f] = static_cast<int>(faces.size());
+        faces.push_back(f);
+      }
+    MinCut cut(static_cast<int>(faces.size()));
+    for (size_t i = 0; i < faces.size(); ++i) {
+      const int f = faces[i], n = static_cast<int>(i);
+      for (int c = 0; c < 3; ++c) {
+        const int e = t_.face_edges(f, c);
+        const int other = t_.edge_faces(e, 0) == f ? t_.edge_faces(e, 1) : t_.edge_faces(e, 0);
+        if (other < 0) continue;
+        if (node_[other] >= 0) {
+          if (other > f) cut.add_link(n, node_[other], edge_cost_(e));
+        } else if (labels(other) == tube.a) {
+          cut.add_source(n, edge_cost_(e));
+        } else if (labels(other) == tube.b) {
+          cut.add_sink(n, edge_cost_(e));
+        }
+      }
+      if (input_(f) == tube.a) cut.add_source(n, tube.lambda * face_area_(f));
+      if (input_(f) == tube.b) cut.add_sink(n, tube.lambda * face_area_(f));
+    }
+    cut.solve();
+    solved_at_[k] = ++clock_;
+    int changed = 0;
+    for (size_t i = 0; i < faces.size(); ++i) {
+      const int f = faces[i];
+      const int label = cut.on_source_side(static_cast<int>(i)) ? tube.a : tube.b;
+      if (label != labels(f)) {
+        ++changed;
+        changed_by_[f] = static_cast<int>(k);
+        changed_at_[f] = clock_;
+      }
+      labels(f) = label;
+      node_[f] = -1;
+    }
+    return changed;
+  }
+
+  const MeshTopology& t_;
+  const IntVector& input_;
+  const Vector& face_area_;
+  const Vector& edge_cost_;
+  const std::vector<Tube>& tubes_;
+  std::vector<int> node_, changed_by_;
+  std::vector<long> changed_at_, solved_at_;
+  long clock_ = 0;
+};
+
+}  // namespace
+
+SearchResult search_boundaries(const Vertices& V, const Faces& F, const MeshTopology& t, const IntVector& face_labels,
+                               const Vector& g, const SearchOptions& options) {
+  // The limits of width and fidelity are validate()'s (options_schema.h); refine() resolves an automatic fidelity.
+  if (!options.fidelity) throw std::invalid_argument("search_boundaries needs a fidelity");
+  SearchResult result;
+  result.face_labels = face_labels;
+  if (options.width == 0) return result;
+  const Areas area = areas_of(V, F, t, face_labels);
+  const std::vector<Tube> tubes = build_tubes(V, F, t, face_labels, area, mean_edge_length(V, t), options, result);
+  result.tubes = static_cast<int>(tubes.size());
+  const Vector edge_cost = edge_costs(V, t, g);
+  result.sweeps = SwapMoves(t, face_labels, area.face, edge_cost, tubes).run(result.face_labels);
   return result;
 }
 
