@@ -24,8 +24,7 @@ ENGINES = {"default": {}, "pure flow": {"search_width": 0, "fidelity": 0}}
 def model_rows(native, psb, model):
     V, F = native.read_mesh(str(psb / "off" / f"{model}.off"))
     _, pairs = pe.edges_and_faces(F)
-    human = sorted((psb / "seg" / "Benchmark" / str(model)).glob("*.seg"), key=lambda p: int(p.stem.split("_")[1]))
-    truths = [np.loadtxt(p, dtype=np.int32) for p in human]
+    truths = pe.human_segmentations(psb, model)
     labels = {name: np.loadtxt(psb / "seg" / name / f"{model}.seg", dtype=np.int32) for name in pe.AUTOMATIC}
     labels["human0_displaced"] = pe.displace(pairs, truths[0], np.random.default_rng(model))
     labels["human0_displaced_other"] = pe.displace(pairs, truths[0], np.random.default_rng(model), other_side=True)
@@ -44,12 +43,12 @@ def model_rows(native, psb, model):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--psb", default=str(ROOT.parent.parent / "shared" / "data" / "psb"))
+    parser.add_argument("--psb", default=str(pe.DEFAULT_PSB))
     parser.add_argument("--out", default=str(ROOT.parent / "docs" / "img"))
     args = parser.parse_args()
     import _segrefine as native
     psb = pathlib.Path(args.psb)
-    ids = [int(x) for x in (psb / "ids.txt").read_text().split()][::8]
+    ids = pe.model_ids(psb)[::8]
     with ThreadPoolExecutor(2) as pool:  # refine releases the GIL
         rows = [r for rows in pool.map(lambda m: model_rows(native, psb, m), ids) for r in rows]
     import matplotlib

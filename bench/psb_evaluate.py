@@ -30,6 +30,17 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 CATEGORIES = ["Human", "Cup", "Glasses", "Airplane", "Ant", "Chair", "Octopus", "Table", "Teddy", "Hand", "Plier",
               "Fish", "Bird", "Armadillo", "Bust", "Mech", "Bearing", "Vase", "FourLeg"]
 AUTOMATIC = ["CGAL_SDF_k5_l0.26", "CGAL_SDF_k5_l0.08", "CGAL_VSA_ByModel"]
+DEFAULT_PSB = ROOT.parent / "shared" / "data" / "psb"
+
+
+def model_ids(psb):
+    return [int(x) for x in (psb / "ids.txt").read_text().split()]
+
+
+def human_segmentations(psb, model):
+    """The model's human segmentations, in the benchmark's order (segmentation 0 first)."""
+    files = sorted((psb / "seg" / "Benchmark" / str(model)).glob("*.seg"), key=lambda p: int(p.stem.split("_")[1]))
+    return [np.loadtxt(p, dtype=np.int32) for p in files]
 
 
 def category(model):
@@ -120,9 +131,7 @@ def evaluate_model(native, psb, model, max_steps, scheme_model, engine_options):
     V, F = native.read_mesh(str(psb / "off" / f"{model}.off"))
     edges, pairs = edges_and_faces(F)
     h = float(np.linalg.norm(V[edges[:, 0]] - V[edges[:, 1]], axis=1).mean())
-    human_files = sorted((psb / "seg" / "Benchmark" / str(model)).glob("*.seg"),
-                         key=lambda p: int(p.stem.split("_")[1]))
-    truths = [np.loadtxt(p, dtype=np.int32) for p in human_files]
+    truths = human_segmentations(psb, model)
     trees = [cut_tree(V, edges, pairs, t) for t in truths]
     labels = {name: np.loadtxt(psb / "seg" / name / f"{model}.seg", dtype=np.int32) for name in AUTOMATIC}
     labels["human0_displaced"] = displace(pairs, truths[0], np.random.default_rng(model))
@@ -180,7 +189,7 @@ def evaluate_model(native, psb, model, max_steps, scheme_model, engine_options):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--psb", default=str(ROOT.parent / "shared" / "data" / "psb"))
+    parser.add_argument("--psb", default=str(DEFAULT_PSB))
     parser.add_argument("--out", default=str(ROOT / "docs"))
     parser.add_argument("--cache", default="/tmp/psb_evaluate")
     parser.add_argument("--models", type=int, default=0, help="only the first N models (0 = all)")
@@ -194,7 +203,7 @@ def main():
     psb = pathlib.Path(args.psb)
     cache = pathlib.Path(args.cache)
     cache.mkdir(parents=True, exist_ok=True)
-    ids = [int(x) for x in (psb / "ids.txt").read_text().split()]
+    ids = model_ids(psb)
     if args.models:
         ids = ids[:args.models]
     engine_options = {key: ast.literal_eval(value) for key, value in (item.split("=", 1) for item in args.set)}
