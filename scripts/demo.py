@@ -321,6 +321,90 @@ def parse_arguments(argv):
     return parser.parse_args(argv)
 
 
+def segment_figure(package, figure, clusters):
+    """The SDF segmentation of `figure` by bpy.ops.segrefine.auto_segment; returns its per-polygon labels."""
+    bpy.context.scene.segrefine.auto_segments = clusters
+    bpy.ops.object.select_all(action='DESELECT')
+    figure.select_set(True)
+    bpy.context.view_layer.objects.active = figure
+    if bpy.ops.segrefine.auto_segment() != {'FINISHED'}:
+        raise SystemExit("demo: auto-segment failed")
+    initial = face_attribute(figure, package.operators.INITIAL_ATTRIBUTE)
+    print("demo: SDF segmentation: %d segments" % len(np.unique(initial)), flush=True)
+    return initial
+
+
+def refine_figure(package, max_steps, scheme):
+    """bpy.ops.segrefine.refine (background mode: synchronous, prints progress lines): (its jobs, its seconds)."""
+    settings = bpy.context.scene.segrefine
+    settings.criterion, settings.max_steps, settings.scheme = 'CONCAVITY', max_steps, scheme
+    settings.curve_thickness = 0.45
+    # Keep the operator's jobs to print the core's report (the operator itself only prints a summary line).
+    jobs = []
+    run_synchronously = package.jobs.run_synchronously
+
+    def recording(*args, **kwargs):
+        jobs.extend(run_synchronously(*args, **kwargs))
+        return jobs
+    package.jobs.run_synchronously = recording
+    started = time.perf_counter()
+    try:
+        result = bpy.ops.segrefine.refine()
+    finally:
+        package.jobs.run_synchronously = run_synchronously
+    seconds = time.perf_counter() - started
+    if result != {'FINISHED'}:
+        raise SystemExit("demo: refine failed")
+    return jobs, seconds
+
+
+def render_before_after(figure, labels, curve_objects, out, picture_dir):
+    """picture_dir/demo_before_after.png: left the SDF segmentation with its boundaries, right the refined one with
+    its curves (`labels`, `curve_objects`: initial and refined). Returns its path and the two captions."""
+    setup_render()
+    camera = aim_camera((0, 0, -0.1), (0.55, -1.0, 0.28), 6.6)
+    captions = (caption("SDF segmentation (red: its boundaries)", (0.5, 0.0, 0.0), camera),
+                caption("refined (blue: the curves)", (0.0, 0.05, 0.5), camera))
+    paths = []
+    for side, name in enumerate(("demo_before.png", "demo_after.png")):
+        paint_labels(figure, labels[side])
+        set_visible([curve_objects[side], captions[side]], True)
+        set_visible([curve_objects[1 - side], captions[1 - side]], False)
+        paths.append(render_to(os.path.join(out, name)))
+    return side_by_side(paths, os.path.join(picture_dir, "demo_before_after.png")), captions
+
+
+def render_parts(figure, refined_curves, refined_caption, picture_dir):
+    """The figure cut along its refined curves (segrefine.cut: one object per segment), pulled apart:
+    picture_dir/demo_parts.png. The parts stay in the scene, hidden. Returns the picture's path and the parts."""
+    existing = set(bpy.data.objects)
+    if bpy.ops.segrefine.cut(mode='OBJECTS') != {'FINISHED'}:
+        raise SystemExit("demo: cut failed")
+    parts = [obj for obj in bpy.data.objects if obj not in existing and obj.type == 'MESH']
+    explode(parts, figure, factor=0.3)
+    camera = aim_camera((0, 0, -0.15), (0.55, -1.0, 0.28), 8.4)
+    caption_parts = caption("cut along the curves: %d parts" % len(parts), (0.0, 0.05, 0.5), camera,
+                            offset=(0.0, -0.95))
+    set_visible([figure, refined_curves, refined_caption], False)
+    exploded = render_to(os.path.join(picture_dir, "demo_parts.png"))
+    set_visible([figure, refined_curves], True)
+    for obj in parts:  # kept in the .blend, hidden: the exploded parts sit around the figure
+        obj.hide_set(True)
+    bpy.data.objects.remove(caption_parts)
+    return exploded, parts
+
+
+def print_report(report):
+    print("demo: report")
+    for key, value in report.items():
+        if isinstance(value, dict):
+            print("  %s:" % key)
+            for name, item in value.items():
+                print("    %-24s %s" % (name, ("%.4g" % item) if isinstance(item, float) else item))
+        else:
+            print("  %-26s %s" % (key, ("%.4g" % value) if isinstance(value, float) else value))
+
+
 def main(argv):
     arguments = parse_arguments(argv)
     started = time.perf_counter()
@@ -331,50 +415,18 @@ def main(argv):
     figure = make_figure()
     print("demo: figure with %d vertices, %d faces" % (len(figure.data.vertices), len(figure.data.polygons)),
           flush=True)
-    scene = bpy.context.scene
-    settings = scene.segrefine
-    settings.auto_segments = arguments.clusters
-    bpy.ops.object.select_all(action='DESELECT')
-    figure.select_set(True)
-    bpy.context.view_layer.objects.active = figure
-    result = bpy.ops.segrefine.auto_segment()
-    if result != {'FINISHED'}:
-        raise SystemExit("demo: auto-segment failed")
-    initial = face_attribute(figure, package.operators.INITIAL_ATTRIBUTE)
-    print("demo: SDF segmentation: %d segments" % len(np.unique(initial)), flush=True)
-
-    settings.criterion = 'CONCAVITY'
-    settings.max_steps = arguments.max_steps
-    settings.scheme = arguments.scheme
-    settings.curve_thickness = 0.45
-    # Keep the operator's jobs to print the core's report (the operator itself only prints a summary line).
-    jobs = []
-    run_synchronously = package.operators.run_synchronously
-
-    def recording(*args, **kwargs):
-        jobs.extend(run_synchronously(*args, **kwargs))
-        return jobs
-    package.operators.run_synchronously = recording
-    refine_started = time.perf_counter()
-    try:
-        result = bpy.ops.segrefine.refine()  # background mode: synchronous, prints progress lines
-    finally:
-        package.operators.run_synchronously = run_synchronously
-    refine_seconds = time.perf_counter() - refine_started
-    if result != {'FINISHED'}:
-        raise SystemExit("demo: refine failed")
+    initial = segment_figure(package, figure, arguments.clusters)
+    jobs, refine_seconds = refine_figure(package, arguments.max_steps, arguments.scheme)
     refined = face_attribute(figure, package.blender_io.LABEL_ATTRIBUTE)
     refined_curves = bpy.data.objects[package.blender_io.output_name(figure)]
     refined_curves.data.materials[0].diffuse_color = (*BLUE, 1.0)
-
     edge = mean_edge_length(figure)
     initial_curves = curve_object("Figure_initial", polygon_boundary_curves(figure.data, initial), RED,
                                   0.45 * edge, parent=figure)
 
     # The report: what the operator's run returned (the core's report), plus the demo's own numbers.
     report = {
-        "mesh": {"vertices": len(figure.data.vertices), "faces": len(figure.data.polygons),
-                 "mean_edge_length": edge},
+        "mesh": {"vertices": len(figure.data.vertices), "faces": len(figure.data.polygons), "mean_edge_length": edge},
         "initial_segments": int(len(np.unique(initial))),
         "refined_segments": int(len(np.unique(refined))),
         "initial_boundary_length": curve_length(initial_curves),
@@ -385,46 +437,18 @@ def main(argv):
         "core": core_summary(jobs[0].result.report) if jobs else {},
     }
 
-    blend_path = os.path.join(arguments.out, "segrefine_demo.blend")
-    setup_render()
-    camera = aim_camera((0, 0, -0.1), (0.55, -1.0, 0.28), 6.6)
-
     picture_dir = os.path.join(REPO, "docs", "img") if arguments.update_docs else arguments.out
     os.makedirs(picture_dir, exist_ok=True)
-    before_path = os.path.join(arguments.out, "demo_before.png")
-    after_path = os.path.join(arguments.out, "demo_after.png")
-    caption_before = caption("SDF segmentation (red: its boundaries)", (0.5, 0.0, 0.0), camera)
-    caption_after = caption("refined (blue: the curves)", (0.0, 0.05, 0.5), camera)
-    paint_labels(figure, initial)
-    set_visible([initial_curves, caption_before], True)
-    set_visible([refined_curves, caption_after], False)
-    render_to(before_path)
-    paint_labels(figure, refined)
-    set_visible([initial_curves, caption_before], False)
-    set_visible([refined_curves, caption_after], True)
-    render_to(after_path)
-    picture = side_by_side([before_path, after_path], os.path.join(picture_dir, "demo_before_after.png"))
-    # The parts: the figure cut along its refined curves (segrefine.cut: one object per segment), pulled apart.
-    existing = set(bpy.data.objects)
-    if bpy.ops.segrefine.cut(mode='OBJECTS') != {'FINISHED'}:
-        raise SystemExit("demo: cut failed")
-    parts = [obj for obj in bpy.data.objects if obj not in existing and obj.type == 'MESH']
-    explode(parts, figure, factor=0.3)
-    camera = aim_camera((0, 0, -0.15), (0.55, -1.0, 0.28), 8.4)
-    caption_parts = caption("cut along the curves: %d parts" % len(parts), (0.0, 0.05, 0.5), camera, offset=(0.0, -0.95))
-    set_visible([figure, refined_curves, caption_after], False)
-    exploded = os.path.join(picture_dir, "demo_parts.png")
-    render_to(exploded)
-    set_visible([figure, refined_curves], True)
-    for obj in parts:  # kept in the .blend, hidden: the exploded parts sit around the figure
-        obj.hide_set(True)
-    bpy.data.objects.remove(caption_parts)
+    picture, captions = render_before_after(figure, (initial, refined), (initial_curves, refined_curves),
+                                            arguments.out, picture_dir)
+    exploded, parts = render_parts(figure, refined_curves, captions[1], picture_dir)
     report["parts"] = len(parts)
     # The .blend: the refined segments as materials, both curve sets shown (initial red, refined blue).
-    for obj in (caption_before, caption_after):
+    for obj in captions:
         bpy.data.objects.remove(obj)
     set_visible([initial_curves, refined_curves], True)
     viewport_material_colours()
+    blend_path = os.path.join(arguments.out, "segrefine_demo.blend")
     bpy.ops.wm.save_as_mainfile(filepath=blend_path)
 
     report["seconds"] = time.perf_counter() - started
@@ -433,14 +457,7 @@ def main(argv):
     print("demo: saved %s" % blend_path)
     print("demo: picture %s (left: initial SDF boundaries in red; right: refined curves in blue)" % picture)
     print("demo: parts %s (the figure cut along the refined curves)" % exploded)
-    print("demo: report")
-    for key, value in report.items():
-        if isinstance(value, dict):
-            print("  %s:" % key)
-            for name, item in value.items():
-                print("    %-24s %s" % (name, ("%.4g" % item) if isinstance(item, float) else item))
-        else:
-            print("  %-26s %s" % (key, ("%.4g" % value) if isinstance(value, float) else value))
+    print_report(report)
     return 0
 
 

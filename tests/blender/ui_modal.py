@@ -57,8 +57,25 @@ def make_active(obj):
 
 def steps():
     """The test as a generator: each yield waits that many seconds (run from a timer)."""
-    operators = segrefine.operators
     window, area, region = view3d()
+    small = yield from set_up(window, area, region)
+    yield from cancel_long_run(window, area, region)
+    yield from finish_and_undo(window, area, region, small)
+    yield from redo_keep_segments(window, area, region)
+
+    # 4. Auto-segment runs modally; Esc cancels it and leaves the scene and the settings as they were.
+    yield from auto_segment_cancel(window, area, region, bpy.data.objects["Small"])
+
+    # 5. The panel, for the README.
+    if screenshot_path:
+        yield from show_segrefine_tab(window, area)
+        sidebar = next(region for region in area.regions if region.type == 'UI')
+        yield from save_screenshot(window, area, screenshot_path, sidebar, height=330)
+
+
+def set_up(window, area, region):
+    """Two icospheres to refine (Big active, a long run; Small beside it), the sidebar shown and the splash screen
+    closed, then an undo step; returns Small."""
     for obj in list(bpy.data.objects):
         bpy.data.objects.remove(obj)
     settings = bpy.context.scene.segrefine
@@ -68,6 +85,18 @@ def steps():
     small.location.x = 3.0
     make_active(big)
     settings.max_steps, settings.reinit_interval = 5000, 5
+    area.spaces.active.show_region_ui = True
+    window.event_simulate(type='ESC', value='PRESS')  # closes the splash screen
+    window.event_simulate(type='ESC', value='RELEASE')
+    yield 0.5
+    with bpy.context.temp_override(window=window, area=area, region=region):
+        bpy.ops.ed.undo_push(message="segrefine test set-up")
+    return small
+
+
+def cancel_long_run(window, area, region):
+    """1. A long run: progress advances, the preview updates, Esc cancels, nothing changed."""
+    operators = segrefine.operators
     # The core may converge in well under a second: slow its progress callbacks (in the worker thread, GIL released)
     # so that there is time to watch the progress and press Esc.
     original_run = operators.Job.run
@@ -78,34 +107,12 @@ def steps():
             return progress(fraction, curves)
         return original_run(job, slowed if progress else None)
     operators.Job.run = slow_run
-    area.spaces.active.show_region_ui = True
-    window.event_simulate(type='ESC', value='PRESS')  # closes the splash screen
-    window.event_simulate(type='ESC', value='RELEASE')
-    yield 0.5
-    with bpy.context.temp_override(window=window, area=area, region=region):
-        bpy.ops.ed.undo_push(message="segrefine test set-up")
     before = snapshot()
-
-    # 1. A long run: progress advances, the preview updates, Esc cancels, nothing changed.
     with bpy.context.temp_override(window=window, area=area, region=region):
         status = bpy.ops.segrefine.refine('INVOKE_DEFAULT')
     if status != {'RUNNING_MODAL'}:
         fail("the operator did not start modally: %s" % status)
-    fractions, updates = [], []
-    start = time.monotonic()
-    while time.monotonic() - start < TIMEOUT:
-        yield 0.2
-        fractions.append(operators.modal_state["fraction"])
-        updates.append(operators.modal_state["preview_updates"])
-        if not operators.modal_state["running"]:
-            fail("the run ended before Esc (make it longer)")
-        if len(set(fractions)) >= 3 and updates[-1] >= 2 and operators.modal_state["draws"] >= 1:
-            break
-    else:
-        fail("progress %s / preview updates %s did not advance in %d s" % (fractions[-5:], updates[-5:], TIMEOUT))
-    log("progress advanced %s, preview updated %d times, drawn %d times, %d points"
-        % ([round(f, 3) for f in sorted(set(fractions))[:5]], updates[-1], operators.modal_state["draws"],
-           operators.modal_state["preview_points"]))
+    yield from watch_progress(operators.modal_state)
     check_layout(window, area, [segrefine.ui.SEGREFINE_PT_main])
     window.event_simulate(type='ESC', value='PRESS')
     window.event_simulate(type='ESC', value='RELEASE')
@@ -117,16 +124,35 @@ def steps():
     if snapshot() != before:
         fail("the cancelled run changed the scene")
     log("Esc cancelled after %.2f s; the scene is unchanged" % (time.monotonic() - start))
-
     operators.Job.run = original_run
 
-    # 2. A short run finishes, creates outputs, and ed.undo removes them.
-    settings.max_steps = -1
+
+def watch_progress(state):
+    """Wait until the running refinement's `state` shows progress advancing and the preview updated and drawn."""
+    fractions, updates = [], []
+    start = time.monotonic()
+    while time.monotonic() - start < TIMEOUT:
+        yield 0.2
+        fractions.append(state["fraction"])
+        updates.append(state["preview_updates"])
+        if not state["running"]:
+            fail("the run ended before Esc (make it longer)")
+        if len(set(fractions)) >= 3 and updates[-1] >= 2 and state["draws"] >= 1:
+            break
+    else:
+        fail("progress %s / preview updates %s did not advance in %d s" % (fractions[-5:], updates[-5:], TIMEOUT))
+    log("progress advanced %s, preview updated %d times, drawn %d times, %d points"
+        % ([round(f, 3) for f in sorted(set(fractions))[:5]], updates[-1], state["draws"], state["preview_points"]))
+
+
+def finish_and_undo(window, area, region, small):
+    """2. A short run finishes, creates outputs, and ed.undo removes them."""
+    bpy.context.scene.segrefine.max_steps = -1
     make_active(small)
     with bpy.context.temp_override(window=window, area=area, region=region):
         bpy.ops.ed.undo_push(message="segrefine select small")
     before = snapshot()
-    seconds = yield from click(window, area, region, bpy.ops.segrefine.refine, operators.modal_state)
+    seconds = yield from click(window, area, region, bpy.ops.segrefine.refine, segrefine.operators.modal_state)
     if "Small_segrefine" not in bpy.data.objects:
         fail("the finished run made no curve object")
     if not any(group.name.startswith("segrefine_") for group in bpy.data.objects["Small"].vertex_groups):
@@ -150,8 +176,10 @@ def steps():
             if before.get(key) != after.get(key)))
     log("ed.undo restored the scene")
 
-    # 3. The redo panel offers the artist's options; changing one there runs again with it.
-    yield from click(window, area, region, bpy.ops.segrefine.refine, operators.modal_state)
+
+def redo_keep_segments(window, area, region):
+    """3. The redo panel offers the artist's options; changing one there runs again with it."""
+    yield from click(window, area, region, bpy.ops.segrefine.refine, segrefine.operators.modal_state)
     operator = bpy.context.window_manager.operators[-1]
     if operator.bl_idname != "SEGREFINE_OT_refine":
         fail("the finished run is not the last operator (no redo panel): %s" % operator.bl_idname)
@@ -167,15 +195,6 @@ def steps():
     if summary is None or summary["vanished"] or len(bpy.data.objects) != 3:
         fail("redo with Keep Segments kept no segment: %s" % summary)
     log("redo with Keep Segments: segments %d -> %d" % (summary["segments_before"], summary["segments_after"]))
-
-    # 4. Auto-segment runs modally; Esc cancels it and leaves the scene and the settings as they were.
-    yield from auto_segment_cancel(window, area, region, bpy.data.objects["Small"])
-
-    # 5. The panel, for the README.
-    if screenshot_path:
-        yield from show_segrefine_tab(window, area)
-        sidebar = next(region for region in area.regions if region.type == 'UI')
-        yield from save_screenshot(window, area, screenshot_path, sidebar, height=330)
 
 
 def click(window, area, region, operator, state):
