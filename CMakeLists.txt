@@ -55,13 +55,25 @@ pybind11_add_module(_segrefine ${SEGREFINE_BINDINGS})
 target_link_libraries(_segrefine PRIVATE segrefine_core)
 segrefine_make_portable(_segrefine)
 target_compile_definitions(_segrefine PRIVATE SEGREFINE_VERSION="${PROJECT_VERSION}")
+# The add-on's options.py writes the staged module's options schema beside it (options_schema.json, read when the
+# module does not load). A sanitized module needs the sanitizer runtimes preloaded into Python.
 set(SEGREFINE_ADDON_STAGE ${PROJECT_BINARY_DIR}/addon/segrefine)
+set(SEGREFINE_SCHEMA_ENV PYTHONPATH=${PROJECT_BINARY_DIR}/addon)
+if(SEGREFINE_SANITIZE)
+  foreach(runtime asan ubsan)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=lib${runtime}.so
+                    OUTPUT_VARIABLE SEGREFINE_${runtime} OUTPUT_STRIP_TRAILING_WHITESPACE)
+  endforeach()
+  list(APPEND SEGREFINE_SCHEMA_ENV LD_PRELOAD=${SEGREFINE_asan}:${SEGREFINE_ubsan} ASAN_OPTIONS=detect_leaks=0)
+endif()
 add_custom_target(addon_stage ALL
   COMMAND ${CMAKE_COMMAND} -E make_directory ${SEGREFINE_ADDON_STAGE}
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/addon ${SEGREFINE_ADDON_STAGE}
   COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:_segrefine> ${SEGREFINE_ADDON_STAGE}/
   COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/blender_manifest.toml ${SEGREFINE_ADDON_STAGE}/
+  COMMAND ${CMAKE_COMMAND} -E env ${SEGREFINE_SCHEMA_ENV} ${Python_EXECUTABLE} -B -m segrefine.options
   DEPENDS _segrefine
+  VERBATIM
   COMMENT "Staging the add-on package in ${SEGREFINE_ADDON_STAGE}")
 # The Python package (segrefine.batch) with the module beside it: PYTHONPATH=build/python. Not build/segrefine,
 # which is the command line, nor build/addon, whose package of the same name is the Blender add-on.

@@ -8,7 +8,7 @@
         [--keep-segments] [--thickness PERCENT] [--auto-segment K] --save OUT.blend | --report OUT.json
 
 The refine options have the names, spellings and defaults of the core's command line (`segrefine refine`): they
-come from the compiled module's option list (`_segrefine.options_schema()`), and `--help` lists their allowed values.
+come from the core's options schema (options.py), and `--help` lists their allowed values.
 Writes the same outputs as the panel (see blender_io.py). Exit code 0 on success, 2 on bad input (or when nothing
 would be saved) with a one-line reason on stderr. The add-on does not need to be installed or enabled: this file
 imports its own package.
@@ -41,21 +41,17 @@ def _upper_choice(text):
 def add_refine_options(parser, package):
     """The refine options the add-on offers, each with the core's flag, help, default and allowed values."""
     group = parser.add_argument_group("refine options (as the core's command line; defaults: the core's)")
-    schema = {option["name"]: option for option in package.native.require("options_schema")()}
-    allowed = {"criterion": package.pipeline.CRITERIA, "scheme": package.pipeline.SCHEMES}
-    for name in package.pipeline.OPTION_SPECS:
-        option = schema[name]
+    for name, option in package.options.panel_schema().items():
         text = "%s (default %s)" % (option["help"], _default_text(option))
         if option["requirement"]:
             text += "; must %s" % option["requirement"]
         if option["type"] == "bool":
             group.add_argument(option["flag"], dest=name, action="store_true", default=None, help=text)
-        elif option["allowed"]:
-            # The add-on's values (no 'custom': it needs an indicator), every spelling the core accepts.
-            canonical = [value for value in option["allowed"] if value in allowed[name]]
-            accepted = [value for value in option["spellings"]
-                        if package.pipeline.canonical_spelling(value) in allowed[name]]
-            group.add_argument(option["flag"], dest=name, choices=accepted, metavar="{%s}" % ",".join(canonical),
+        elif option["type"] == "str":
+            # The values the add-on offers, in every spelling the core accepts.
+            offered = package.options.offered_values(option)
+            accepted = [value for value in option["spellings"] if package.options.canonical(option, value) in offered]
+            group.add_argument(option["flag"], dest=name, choices=accepted, metavar="{%s}" % ",".join(offered),
                                help=text)
         else:
             group.add_argument(option["flag"], dest=name, type=int if option["type"] == "int" else float,
@@ -109,9 +105,9 @@ def settings_from(arguments, package):
     settings.update(segmentation_source=source, attribute_name=arguments.attribute,
                     vertex_group=arguments.vertex_group, colour_source=arguments.colour_source,
                     colour_attribute=arguments.colour_attribute, mesh_source=arguments.mesh)
-    given = {name: getattr(arguments, name) for name in package.pipeline.OPTION_SPECS
+    given = {name: getattr(arguments, name) for name in package.options.PANEL_OPTIONS
              if getattr(arguments, name) is not None}
-    for name, value in package.pipeline.validate_options(given).items():
+    for name, value in package.options.validate_options(given).items():
         if name in given:
             settings[name] = value.upper() if isinstance(value, str) else value
     if arguments.thickness is not None:

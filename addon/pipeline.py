@@ -1,92 +1,17 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""The add-on's logic without bpy: option validation, label and colour conversions, the refine call and the mapping of
-its results back to the Blender mesh (polygons, vertices, local coordinates).
+"""The add-on's logic without bpy: label and colour conversions, the refine call and the mapping of its results back
+to the Blender mesh (polygons, vertices, local coordinates). The refine options are options.py's.
 
 Everything here works on numpy arrays, so it is tested with plain pytest. blender_io.py moves data between bpy and
 these arrays; operators.py and cli.py call `refine_mesh`.
 """
-import math
 import time
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from . import native
-
-CRITERIA = ("concavity", "colour", "constriction")
-SCHEMES = ("semi_implicit", "explicit")
-
-# The options the add-on exposes, name: (type, minimum, maximum). Their defaults are the core's (below).
-OPTION_SPECS = {
-    "criterion": (str, None, None),
-    "scheme": (str, None, None),
-    "band_rings": (int, 3, 100),  # the core needs three rings
-    "reinit_interval": (int, 1, 10000),
-    "max_steps": (int, -1, 1000000),  # -1 = the core's automatic cap (a safety net), 0 = no flow
-    "gamma": (float, 0.0, math.inf),
-    "balloon": (float, -math.inf, math.inf),
-    "keep_segments": (bool, None, None),
-}
-
-# The core's defaults of those options, used only when the compiled module does not load (the panel must still
-# register and say why) or lacks refine_defaults(), as the add-on's test stand-in does. tests/python/test_options.py
-# checks them against the module's refine_defaults(), so they cannot drift.
-DEFAULTS_WITHOUT_CORE = {"criterion": "concavity", "scheme": "explicit", "band_rings": 5, "reinit_interval": 40,
-                         "max_steps": -1, "gamma": 0.0, "balloon": 0.0, "keep_segments": False}
-
-
-def core_defaults():
-    """The compiled module's refine_defaults() (every refine option), or None when the module cannot give them."""
-    try:
-        return dict(native.require("refine_defaults")())
-    except native.NativeModuleError:
-        return None
-
-
-def default_options():
-    """The default of every option in OPTION_SPECS: the core's."""
-    defaults = core_defaults() or DEFAULTS_WITHOUT_CORE
-    return {name: defaults[name] for name in OPTION_SPECS}
-
-
-def canonical_spelling(value):
-    """An enum option's value as the add-on spells it: "semi-implicit" (the command line's) is "semi_implicit",
-    "color" is "colour"."""
-    value = str(value).lower().replace("-", "_")
-    return "colour" if value == "color" else value
-
-
-def validate_options(options):
-    """A complete, checked copy of `options` (unknown names, wrong types and out-of-range values raise ValueError)."""
-    checked = default_options()
-    for name, value in (options or {}).items():
-        if name not in OPTION_SPECS:
-            raise ValueError("unknown option %r (known: %s)" % (name, ", ".join(OPTION_SPECS)))
-        kind, low, high = OPTION_SPECS[name]
-        if kind is bool:
-            if not isinstance(value, (bool, np.bool_)):
-                raise ValueError("option %s must be true or false, not %r" % (name, value))
-            value = bool(value)
-        elif kind is int:
-            if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-                raise ValueError("option %s must be an integer, not %r" % (name, value))
-            value = int(value)
-        elif kind is float:
-            if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-                raise ValueError("option %s must be a number, not %r" % (name, value))
-            value = float(value)
-            if not math.isfinite(value):
-                raise ValueError("option %s must be finite, not %r" % (name, value))
-        else:
-            value = canonical_spelling(value)
-        if low is not None and not (low <= value <= high):
-            raise ValueError("option %s = %r is outside [%s, %s]" % (name, value, low, high))
-        checked[name] = value
-    if checked["criterion"] not in CRITERIA:
-        raise ValueError("criterion must be one of %s, not %r" % ("|".join(CRITERIA), checked["criterion"]))
-    if checked["scheme"] not in SCHEMES:
-        raise ValueError("scheme must be one of %s, not %r" % ("|".join(SCHEMES), checked["scheme"]))
-    return checked
+from .options import validate_options
 
 
 # Colours -----------------------------------------------------------------------------------------------------------

@@ -2,31 +2,45 @@
 """All settings in one PropertyGroup on the Scene: `scene.segrefine`.
 
 Labels are short (they fit the sidebar's default width); descriptions say everything. No setting is animatable.
-Gamma and Max Steps have an automatic value (0 and -1, the core's); `gamma_automatic` and `max_steps_automatic`
-show it as a checkbox and are derived from the value, so scripts set the value alone.
+Gamma and Max Steps have an automatic value (the core's); `gamma_automatic` and `max_steps_automatic` show it as a
+checkbox and are derived from the value, so scripts set the value alone. The refine options' types, defaults, limits
+and values are the core's (options.py); the add-on gives them labels, descriptions and soft limits.
 """
 import bpy
 from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, PointerProperty, StringProperty
 
-from . import blender_io, pipeline
+from . import blender_io, options
 
-CRITERIA = (
-    ("CONCAVITY", "Concavity", "Boundaries move to concave creases (the minima rule)"),
-    ("COLOUR", "Colour", "Boundaries move to colour edges (colour attribute or image texture)"),
-    ("CONSTRICTION", "Constriction", "Curvature flow: each curve settles at its narrowest place"),
-)
-SCHEMES = (
-    ("SEMI_IMPLICIT", "Semi-implicit", "A sparse solve per step: large stable steps"),
-    ("EXPLICIT", "Explicit", "The paper's explicit steps, clamped by the stability bound"),
-)
-# The core's defaults (pipeline.default_options reads them from the compiled module).
-_defaults = pipeline.default_options()
-_limits = {name: dict(min=spec[1], max=spec[2]) for name, spec in pipeline.OPTION_SPECS.items() if spec[0] is int}
+# The panel's names for the core's enum values.
+VALUE_LABELS = {
+    "concavity": ("Concavity", "Boundaries move to concave creases (the minima rule)"),
+    "colour": ("Colour", "Boundaries move to colour edges (colour attribute or image texture)"),
+    "constriction": ("Constriction", "Curvature flow: each curve settles at its narrowest place"),
+    "semi_implicit": ("Semi-implicit", "A sparse solve per step: large stable steps"),
+    "explicit": ("Explicit", "The paper's explicit steps, clamped by the stability bound"),
+}
+_schema = options.panel_schema()
 STATIC = dict(options=set())  # not animatable
 
 
-def automatic_checkbox(name, automatic, manual):
-    """A checkbox that is on when `name` holds its automatic value; unticking it sets `manual`."""
+def option_property(name, label, description, **ui):
+    """The setting of refine option `name`: its property type, default, hard limits and values come from the core's
+    schema; `ui` adds soft limits."""
+    option = _schema[name]
+    keywords = dict(name=label, description=description, **ui, **STATIC)
+    if option["type"] == "str":  # identifiers: the core's values in capitals
+        items = tuple((value.upper(),) + VALUE_LABELS[value] for value in options.offered_values(option))
+        return EnumProperty(items=items, default=option["default"].upper(), **keywords)
+    if option["type"] == "bool":
+        return BoolProperty(default=option["default"], **keywords)
+    kind = IntProperty if option["type"] == "int" else FloatProperty
+    return kind(default=option["default"], **options.property_limits(option), **keywords)
+
+
+def automatic_checkbox(name, manual):
+    """A checkbox that is on when `name` holds the core's automatic value; unticking it sets `manual`."""
+    automatic = _schema[name]["automatic"]
+
     def get(self):
         return getattr(self, name) == automatic
 
@@ -99,28 +113,22 @@ class SegrefineSettings(bpy.types.PropertyGroup):
         name="Mesh", description="Which mesh to refine: the evaluated one (modifiers applied, what the viewport "
         "shows) or the object's base mesh. Either way lengths are measured in world space (the object's scale "
         "applied)", items=blender_io.MESH_SOURCES, default='EVALUATED', **STATIC)
-    criterion: EnumProperty(name="Criterion", description="What the boundaries are attracted to",
-                            items=CRITERIA, default=_defaults["criterion"].upper(), **STATIC)
-    scheme: EnumProperty(name="Scheme", description="Time stepping of the flow", items=SCHEMES,
-                         default=_defaults["scheme"].upper(), **STATIC)
-    band_rings: IntProperty(name="Band", description="Width of the narrow band around the curves, in rings of "
-                            "faces", default=_defaults["band_rings"], **_limits["band_rings"], soft_max=20, **STATIC)
-    reinit_interval: IntProperty(name="Reinit", description="Steps between reinitialisations of the distance "
-                                 "functions", default=_defaults["reinit_interval"], **_limits["reinit_interval"],
-                                 soft_max=100, **STATIC)
-    max_steps: IntProperty(name="Max Steps",
-                           description="Hard cap on the number of flow steps; -1 = automatic, a safety net that runs "
-                                       "end before (they stop when the boundaries settle); 0 = no flow",
-                           default=_defaults["max_steps"], **_limits["max_steps"], soft_max=10000, **STATIC)
-    max_steps_automatic: automatic_checkbox("max_steps", -1, 1000)
-    gamma: FloatProperty(name="Gamma", description="Concavity sensitivity (Eq. 5); 0 = automatic, scale-free",
-                         default=_defaults["gamma"], min=0.0, soft_max=100.0, **STATIC)
-    gamma_automatic: automatic_checkbox("gamma", 0.0, 1.0)
-    balloon: FloatProperty(name="Balloon", description="Balloon force nu: positive grows the segments, negative "
-                           "shrinks them (Figs. 7-8)", default=_defaults["balloon"], soft_min=-1.0, soft_max=1.0,
-                           **STATIC)
-    keep_segments: BoolProperty(name="Keep Segments", description="Never let a segment vanish",
-                                default=_defaults["keep_segments"], **STATIC)
+    criterion: option_property("criterion", "Criterion", "What the boundaries are attracted to")
+    scheme: option_property("scheme", "Scheme", "Time stepping of the flow")
+    band_rings: option_property("band_rings", "Band", "Width of the narrow band around the curves, in rings of faces",
+                                soft_max=20)
+    reinit_interval: option_property("reinit_interval", "Reinit",
+                                     "Steps between reinitialisations of the distance functions", soft_max=100)
+    max_steps: option_property("max_steps", "Max Steps", "Hard cap on the number of flow steps; -1 = automatic, a "
+                               "safety net that runs end before (they stop when the boundaries settle); 0 = no flow",
+                               soft_max=10000)
+    max_steps_automatic: automatic_checkbox("max_steps", 1000)
+    gamma: option_property("gamma", "Gamma", "Concavity sensitivity (Eq. 5); 0 = automatic, scale-free",
+                           soft_max=100.0)
+    gamma_automatic: automatic_checkbox("gamma", 1.0)
+    balloon: option_property("balloon", "Balloon", "Balloon force nu: positive grows the segments, negative shrinks "
+                             "them (Figs. 7-8)", soft_min=-1.0, soft_max=1.0)
+    keep_segments: option_property("keep_segments", "Keep Segments", "Never let a segment vanish")
     curve_thickness: FloatProperty(name="Thickness", description="Bevel radius of the output curves, in percent "
                                    "of the object's bounding-box diagonal (the same look at any scale or resolution)",
                                    default=0.4, min=0.0, soft_max=2.0, subtype='PERCENTAGE', **STATIC)
@@ -146,9 +154,8 @@ def operator_property(name):
 
 
 SETTING_NAMES = ("segmentation_source", "attribute_name", "vertex_group", "colour_source", "colour_attribute",
-                 "image", "criterion", "scheme", "band_rings", "reinit_interval", "max_steps", "gamma", "balloon",
-                 "keep_segments", "curve_thickness", "live_preview", "auto_segments", "auto_smoothing",
-                 "region_curve", "mesh_source")
+                 "image") + options.PANEL_OPTIONS + ("curve_thickness", "live_preview", "auto_segments",
+                                                     "auto_smoothing", "region_curve", "mesh_source")
 
 
 def default_settings():
@@ -164,12 +171,8 @@ def settings_dict(settings):
 
 
 def refine_options(settings):
-    """The core's keyword options from a settings dict."""
-    return pipeline.validate_options({
-        "criterion": settings["criterion"].lower(), "scheme": settings["scheme"].lower(),
-        "band_rings": settings["band_rings"], "reinit_interval": settings["reinit_interval"],
-        "max_steps": settings["max_steps"], "gamma": settings["gamma"], "balloon": settings["balloon"],
-        "keep_segments": settings["keep_segments"]})
+    """The core's keyword options from a settings dict (checked; enum identifiers become the core's spellings)."""
+    return options.validate_options({name: settings[name] for name in options.PANEL_OPTIONS})
 
 
 classes = (SegrefineSettings,)

@@ -1,9 +1,9 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 """A stand-in for _segrefine.refine with the same signature and result layout, for the add-on's own tests: it keeps
 the labels and returns one open 2-point curve along every mesh edge between two labels (points exactly on the
-surface). It tests the add-on's input and output layers independently of the flow. It has no refine_defaults(), so
-the add-on falls back to pipeline.DEFAULTS_WITHOUT_CORE, and it records the flow options it is given without giving
-them defaults of its own."""
+surface). It tests the add-on's input and output layers independently of the flow. It has no options_schema(), so
+the add-on reads the options from the staged options_schema.json, as when the compiled module does not load; it
+records the options it is given and has no defaults of its own."""
 import numpy as np
 
 
@@ -16,8 +16,7 @@ python_version = "fake"
 calls = []
 
 
-def refine(V, F, face_labels, *, criterion="concavity", vertex_colours=None, corner_colours=None, progress=None,
-           **options):
+def refine(V, F, face_labels, *, criterion, vertex_colours=None, corner_colours=None, progress=None, **options):
     V = np.asarray(V)
     F = np.asarray(F)
     face_labels = np.asarray(face_labels)

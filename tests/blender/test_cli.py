@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-"""cli.py in background Blender: the core's option names and spellings, allowed values in --help, the curve region,
-and a refusal when nothing would be saved. These need the compiled module (its option list)."""
+"""cli.py in background Blender: the core's option names, spellings and defaults, allowed values in --help, the curve
+region, and a refusal when nothing would be saved. These need the compiled module (its option list)."""
 import json
 import os
 import subprocess
@@ -32,8 +32,12 @@ def test_help_lists_the_core_flags_and_the_allowed_values(addon, scene_file):
     assert done.returncode == 0, done.stderr
     text = " ".join(done.stdout.split())  # argparse wraps the lines
     schema = {option["name"]: option for option in addon.native.get().options_schema()}
-    for name in addon.pipeline.OPTION_SPECS:
+    defaults = addon.native.get().refine_defaults()
+    for name in addon.options.PANEL_OPTIONS:
         assert schema[name]["flag"] + " " in text, name
+        default = str(defaults[name]).lower() if isinstance(defaults[name], bool) else str(defaults[name])
+        # argparse may break a line after a hyphen: compared without spaces
+        assert "%s(default%s" % ("".join(schema[name]["help"].split()), default) in "".join(text.split()), name
     assert "--band N" in text and "--reinit N" in text and "--band-rings" not in text
     assert "--criterion {concavity,colour,constriction} " in text  # not 'custom': it needs an indicator
     assert "--scheme {%s}" % ",".join(schema["scheme"]["allowed"]) in text

@@ -1,5 +1,7 @@
 """One options contract: docs/options.md, the module's refine_defaults(), the command line's --help and the add-on's
-option table agree, and refine() rejects unknown keywords and wrong types with ValueError naming the option."""
+options (addon/options.py, read from the module's options_schema() or the build's copy of it) agree, and refine()
+rejects unknown keywords and wrong types with ValueError naming the option."""
+import json
 import re
 import types
 from pathlib import Path
@@ -51,29 +53,101 @@ def test_numbers_convert_as_before():
 
 
 @pytest.fixture
-def pipeline():
-    """The staged add-on's pipeline.py (it imports no bpy) on this module: a second copy of the compiled module,
+def addon_options():
+    """The staged add-on's options.py (it imports no bpy) on this module: a second copy of the compiled module,
     the add-on's own, would take over the translation of Cancelled for every copy."""
-    from segrefine import native, pipeline
+    from segrefine import native, options
     native.set_module(_segrefine)
-    yield pipeline
+    yield options
     native.set_module(None)
 
 
-def test_addon_options_take_the_module_defaults(pipeline):
+def test_addon_schema_file_is_the_module_schema(addon_options):
+    """The copy the build writes beside the staged module, read when the module does not load."""
+    assert json.loads(Path(addon_options.SCHEMA_FILE).read_text()) == _segrefine.options_schema()
+    addon_options.native.set_module(types.SimpleNamespace(__version__="stand-in"))  # no options_schema()
+    assert list(addon_options.schema().values()) == _segrefine.options_schema()
+
+
+def test_addon_options_are_the_module_options(addon_options):
     defaults = _segrefine.refine_defaults()
-    assert pipeline.default_options() == {name: defaults[name] for name in pipeline.OPTION_SPECS}
-    # The fallback for a module that does not load, or lacks refine_defaults() as the add-on's test stand-in does,
-    # must say the same.
-    assert pipeline.DEFAULTS_WITHOUT_CORE == {name: defaults[name] for name in pipeline.OPTION_SPECS}
-    pipeline.native.set_module(types.SimpleNamespace(__version__="stand-in"))
-    assert pipeline.core_defaults() is None
-    assert pipeline.default_options() == {name: defaults[name] for name in pipeline.OPTION_SPECS}
-    for name in pipeline.OPTION_SPECS:
-        kind, low, high = pipeline.OPTION_SPECS[name]
-        assert isinstance(defaults[name], kind)
-        if low is not None:
-            assert low <= defaults[name] <= high, name
+    assert set(addon_options.PANEL_OPTIONS) <= set(defaults)
+    assert addon_options.defaults() == {name: defaults[name] for name in addon_options.PANEL_OPTIONS}
+    checked = addon_options.validate_options({})
+    assert checked == addon_options.defaults() and all(type(checked[n]) is type(defaults[n]) for n in checked)
+    criterion = addon_options.schema()["criterion"]
+    assert addon_options.offered_values(criterion) == [v for v in criterion["allowed"] if v != "custom"]
+    with pytest.raises(ValueError, match="criterion must be one of concavity|colour|constriction, not 'custom'"):
+        addon_options.validate_options({"criterion": "custom"})
+
+
+def core_message(**options):
+    """refine()'s ValueError message for `options` on a small mesh, or None when it refines."""
+    V, F = grid(4)
+    labels = (V[F].mean(axis=1)[:, 0] < 0.5).astype(np.int32)
+    try:
+        _segrefine.refine(V, F, labels, **options)
+    except ValueError as error:
+        return str(error)
+    return None
+
+
+def test_addon_limits_are_the_core_limits_with_its_messages(addon_options):
+    """The property limits admit exactly what the core accepts; beyond them the add-on says what refine() says."""
+    for name, option in addon_options.panel_schema().items():
+        if option["type"] not in ("int", "float"):
+            continue
+        limits = addon_options.property_limits(option)
+        step = 1 if option["type"] == "int" else 1e-9
+        assert set(limits) == {key for key in ("min", "max") if option[key] is not None}, name
+        for key, value in limits.items():
+            outside = value - step if key == "min" else value + step
+            assert addon_options.validate_options({name: value})[name] == value, name
+            assert core_message(**{name: value, "max_steps": 0} if name != "max_steps" else {name: 0}) is None
+            assert core_message(**{name: outside}) == "%s must %s" % (name, option["requirement"]), name
+            with pytest.raises(ValueError) as error:
+                addon_options.validate_options({name: outside})
+            assert str(error.value) == core_message(**{name: outside}), name
+    with pytest.raises(ValueError) as error:
+        addon_options.validate_options({"balloon": float("nan")})
+    assert str(error.value) == core_message(balloon=float("nan")) == "balloon must be finite"
+
+
+def outcome(**options):
+    """What refine() makes of `options` on a small two-label grid, without and with colours: its labels and report
+    figures, or its ValueError message."""
+    V, F = grid(8)
+    labels = (V[F].mean(axis=1)[:, 0] < 0.5).astype(np.int32)
+    colours = np.where((V[:, 0] < 0.4)[:, None], [0.9, 0.1, 0.1], [0.1, 0.1, 0.9])
+    results = []
+    for inputs in ({}, {"vertex_colours": colours}):
+        try:
+            out = _segrefine.refine(V, F, labels, max_steps=40, **inputs, **options)
+        except ValueError as error:
+            results.append(str(error))
+            continue
+        report = out["report"]
+        results.append((out["face_labels"].tolist(), report["steps"], report["time_step"], report["gamma"],
+                        report["solver_iterations"], report["energy_after"]))
+    return results
+
+
+def test_addon_spellings_are_the_core_spellings(addon_options):
+    """Each spelling the core accepts names, for the add-on, the value refine() takes it for."""
+    for name, option in addon_options.panel_schema().items():
+        if option["type"] != "str":
+            continue
+        offered = addon_options.offered_values(option)
+        for spelling in option["spellings"]:
+            value = addon_options.canonical(option, spelling)
+            assert addon_options.canonical(option, spelling.upper()) == value  # the panel's identifiers
+            if value not in offered:
+                continue
+            assert addon_options.validate_options({name: spelling})[name] == value
+            results = {other: outcome(**{name: other}) for other in offered}
+            assert outcome(**{name: spelling}) == results[value], (name, spelling)
+            assert [other for other in offered if results[other] == results[value]] == [value], (name, spelling)
+    assert addon_options.canonical(addon_options.schema()["scheme"], "implicit") is None
 
 
 def documented_options():
@@ -106,13 +180,13 @@ def cli_default(value):
     return "default %g" % value
 
 
-def test_every_option_is_documented_with_the_module_default(pipeline):
+def test_every_option_is_documented_with_the_module_default(addon_options):
     defaults = _segrefine.refine_defaults()
     rows = documented_options()
     assert list(rows) == list(defaults), "docs/options.md lists other options than refine_defaults()"
     for name, (_, _, default) in rows.items():
         assert default == repr(defaults[name]), "docs/options.md: %s defaults to %r" % (name, defaults[name])
-    assert {name for name, (_, prop, _) in rows.items() if prop != DASH} == set(pipeline.OPTION_SPECS)
+    assert {name for name, (_, prop, _) in rows.items() if prop != DASH} == set(addon_options.PANEL_OPTIONS)
 
 
 @pytest.mark.parametrize("command", ["refine", "cut"])
