@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
-# Sets everything up and runs all test tiers: pyflakes (lint), GoogleTest, pytest on the module, pytest inside Blender
-# 3.4.1 (and its real UI under Xvfb), the sanitizer tier (ASan + UBSan) and the fuzz tier (libFuzzer), then the
-# Blender tier again in Blender 4.3.2 in a Debian trixie chroot (Python 3.13, CGAL 6).
+# Sets everything up and runs all test tiers: lint (pyflakes, clang-format, sizes), GoogleTest, pytest on the module,
+# pytest inside Blender 3.4.1 (and its real UI under Xvfb), the sanitizer tier (ASan + UBSan) and the fuzz tier
+# (libFuzzer), then the Blender tier again in Blender 4.3.2 in a Debian trixie chroot (Python 3.13, CGAL 6).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
-# Lint tier: pyflakes over the Python sources (scripts/lint.py: Blender's property annotations, # noqa).
+# Lint tier: pyflakes over the Python sources (scripts/lint.py: Blender's property annotations, # noqa), the C++
+# sources against .clang-format, and the size limits of files and functions (scripts/check_structure.py).
 /usr/bin/python3 scripts/lint.py addon tests bench scripts python
+git ls-files -z '*.cpp' '*.h' | xargs -0 clang-format-14 --style=file --dry-run --Werror
+/usr/bin/python3 scripts/check_structure.py
 scripts/build.sh
 ctest --test-dir build --output-on-failure -j2
 # Sanitizer tier: the GoogleTest binary, the CLI and the Python module built with ASan + UBSan in build-asan; the
