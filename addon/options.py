@@ -7,7 +7,6 @@ When the compiled module does not load, the panel must still register and say wh
 options_schema.json beside this file, which the build writes from the module when it stages the add-on
 (CMakeLists.txt, addon_stage: `python -m segrefine.options`). Nothing here imports bpy.
 """
-import difflib
 import functools
 import json
 import math
@@ -62,15 +61,10 @@ def offered_values(option):
 
 def canonical(option, text):
     """The canonical value of a spelling the core accepts for a 'str' option (any case): "color" is "colour",
-    "semi-implicit" "semi_implicit". None when the core does not accept it.
-
-    The schema lists aliases without their canonical value; each alias respells one, so it is the canonical spelling
-    nearest to it (tests/python/test_options.py checks that refine() treats them alike)."""
+    "semi-implicit" "semi_implicit". None when the core does not accept it."""
     text = str(text)
     spelling = next((s for s in option["spellings"] if s.lower() == text.lower()), None)
-    if spelling is None or spelling in option["allowed"]:
-        return spelling
-    return difflib.get_close_matches(spelling, option["allowed"], n=1, cutoff=0)[0]
+    return None if spelling is None else option["canonical"][spelling]
 
 
 def property_limits(option):

@@ -106,6 +106,7 @@ py::list options_schema() {
     d["nullable"] = o.nullable;
     d["allowed"] = o.type == OptionType::Choice ? py::cast(o.choices) : py::none();
     d["spellings"] = o.type == OptionType::Choice ? py::cast(o.spellings) : py::none();
+    d["canonical"] = o.type == OptionType::Choice ? py::cast(o.canonical) : py::none();
     d["requirement"] = option_requirement(o);
     d["flag"] = o.flag.empty() ? py::none() : py::cast(o.flag);
     d["help"] = o.help;
@@ -161,7 +162,8 @@ void bind_options(py::module_& m) {
         "Every refine() option as the core defines it, in refine_defaults()' order: a list of dicts with name, type "
         "('bool', 'int', 'float' or 'str'), default, min and max (None when unbounded) with min_inclusive and "
         "max_inclusive, automatic (the value meaning automatic, or None), nullable (None accepted), allowed (the "
-        "canonical spellings of a 'str' option), spellings (every accepted one), requirement (what refine()'s "
+        "canonical spellings of a 'str' option), spellings (every accepted one), canonical (each spelling -> the "
+        "canonical one it names), requirement (what refine()'s "
         "ValueError says a value must satisfy), flag (the command line's, or None) and help.");
 }
 

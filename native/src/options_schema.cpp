@@ -48,7 +48,10 @@ OptionSchema choice(const char* name, const char* flag, const char* metavar, std
                     const std::vector<OptionName<Enum>>& names, Access access) {
   OptionSchema o = described(name, flag, metavar, OptionType::Choice, {}, std::move(help));
   o.choices = canonical_names(names);
-  for (const auto& n : names) o.spellings.emplace_back(n.name);
+  for (const auto& n : names) {
+    o.spellings.emplace_back(n.name);
+    o.canonical[n.name] = option_name(names, n.value);
+  }
   o.get = [&names, access](const RefineOptions& r) { return OptionValue(option_name(names, access(r))); };
   o.set = [&names, access](RefineOptions& r, const OptionValue& v) {
     access(r) = *parse_option_name(names, std::get<std::string>(v));

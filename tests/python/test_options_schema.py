@@ -36,6 +36,9 @@ def test_the_defaults_are_the_schema_defaults():
             assert type(o["default"]) is TYPES[o["type"]], o["name"]
         if o["type"] == "str":
             assert o["default"] in o["allowed"] and set(o["allowed"]) <= set(o["spellings"]), o["name"]
+            assert set(o["canonical"]) == set(o["spellings"]), o["name"]
+            assert all(o["canonical"][a] == a for a in o["allowed"]), o["name"]
+            assert set(o["canonical"].values()) == set(o["allowed"]), o["name"]
 
 
 @pytest.mark.parametrize("command", ["refine", "cut"])

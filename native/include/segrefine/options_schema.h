@@ -6,6 +6,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <variant>
@@ -30,12 +31,13 @@ struct OptionSchema {
   std::string flag;     // command-line flag: "--band"; empty where the command line does not set it
   std::string metavar;  // the flag's value in --help: "K"
   OptionType type = OptionType::Number;
-  std::optional<OptionLimit> min, max;   // Int and Number; Numbers are also finite
-  std::optional<OptionValue> automatic;  // the value that means "automatic" (0, -1 or None), if one does
-  bool nullable = false;                 // None is a value (it then means automatic)
-  std::vector<std::string> choices;      // Choice: the canonical spellings, in the order messages list them
-  std::vector<std::string> spellings;    // Choice: every accepted spelling (the canonical ones and aliases)
-  std::string help;                      // one line, without the default
+  std::optional<OptionLimit> min, max;           // Int and Number; Numbers are also finite
+  std::optional<OptionValue> automatic;          // the value that means "automatic" (0, -1 or None), if one does
+  bool nullable = false;                         // None is a value (it then means automatic)
+  std::vector<std::string> choices;              // Choice: the canonical spellings, in the order messages list them
+  std::vector<std::string> spellings;            // Choice: every accepted spelling (the canonical ones and aliases)
+  std::map<std::string, std::string> canonical;  // Choice: each accepted spelling -> the canonical one it names
+  std::string help;                              // one line, without the default
   std::function<OptionValue(const RefineOptions&)> get;
   // `value` holds the option's type (None if nullable; a Choice one of `spellings`).
   std::function<void(RefineOptions&, const OptionValue&)> set;
