@@ -18,7 +18,9 @@ except ImportError:  # outside Blender: pipeline.py and native.py stay importabl
     bpy = None
 
 if bpy is not None:
-    from . import blender_io, native, operators, pipeline, properties, ui  # noqa: F401
+    from . import (  # noqa: F401
+        auto_segmentation, colour_input, jobs, label_input, mesh_input, native, operators, outputs, pipeline,
+        properties, refine_modal, ui)
 
     _modules = (properties, operators, ui)
     from . import cut

@@ -9,7 +9,7 @@
 
 The refine options have the names, spellings and defaults of the core's command line (`segrefine refine`): they
 come from the core's options schema (options.py), and `--help` lists their allowed values.
-Writes the same outputs as the panel (see blender_io.py). Exit code 0 on success, 2 on bad input (or when nothing
+Writes the same outputs as the panel (see outputs.py). Exit code 0 on success, 2 on bad input (or when nothing
 would be saved) with a one-line reason on stderr. The add-on does not need to be installed or enabled: this file
 imports its own package.
 """
@@ -66,22 +66,21 @@ def _default_text(option):
 
 
 def parse_arguments(argv, package):
-    blender_io = package.blender_io
     parser = argparse.ArgumentParser(prog="blender -b FILE --python cli.py --", description=__doc__.split("\n")[0])
     parser.add_argument("--object", action="append", default=[], help="mesh object to refine (repeatable)")
     parser.add_argument("--collection", action="append", default=[], help="refine every mesh in this collection")
     parser.add_argument("--source", type=_upper_choice, default="FACE_MAPS",
-                        choices=_identifiers(blender_io.SEGMENTATION_SOURCES),
+                        choices=_identifiers(package.label_input.SEGMENTATION_SOURCES),
                         help="where the initial segmentation comes from (default FACE_MAPS)")
     parser.add_argument("--attribute", default="", help="INT or BOOLEAN face attribute (source ATTRIBUTE)")
     parser.add_argument("--vertex-group", default="", help="vertex group (source VERTEX_GROUP)")
     parser.add_argument("--curve", default="", help="closed curve object drawing the initial region (source CURVE; "
                                                     "--curve alone implies it)")
     parser.add_argument("--mesh", type=_upper_choice, default="EVALUATED",
-                        choices=_identifiers(blender_io.MESH_SOURCES),
+                        choices=_identifiers(package.mesh_input.MESH_SOURCES),
                         help="refine the evaluated mesh (modifiers applied, the default) or the base mesh")
     parser.add_argument("--colour-source", type=_upper_choice, default="NONE",
-                        choices=_identifiers(blender_io.COLOUR_SOURCES), help="colours (default NONE)")
+                        choices=_identifiers(package.colour_input.COLOUR_SOURCES), help="colours (default NONE)")
     parser.add_argument("--colour-attribute", default="", help="colour attribute (colour source ATTRIBUTE)")
     parser.add_argument("--image", default="", help="image datablock (colour source IMAGE)")
     add_refine_options(parser, package)
@@ -151,9 +150,9 @@ def main(argv):
         objects = target_objects(arguments)
         if arguments.auto_segment:
             for obj in objects:
-                package.operators.auto_segment(obj, clusters=arguments.auto_segment)
-            settings.update(segmentation_source='ATTRIBUTE', attribute_name=package.operators.INITIAL_ATTRIBUTE)
-        jobs = package.operators.run_synchronously(bpy.context, objects, settings)
+                package.auto_segmentation.auto_segment(obj, clusters=arguments.auto_segment)
+            settings.update(segmentation_source='ATTRIBUTE', attribute_name=package.auto_segmentation.INITIAL_ATTRIBUTE)
+        jobs = package.jobs.run_synchronously(bpy.context, objects, settings)
     except (ValueError, package.native.NativeModuleError) as error:
         print("segrefine: error: %s" % error, file=sys.stderr, flush=True)
         return 2

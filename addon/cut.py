@@ -14,7 +14,8 @@ import bpy
 import numpy as np
 from bpy.props import BoolProperty, EnumProperty
 
-from . import blender_io, native, operators, pipeline, properties
+from . import jobs, label_input, native, operator_utils, outputs, pipeline, properties, refine_modal
+from .mesh_input import get_array
 
 MODES = (
     ("OBJECTS", "Separate Objects", "One new mesh object per segment"),
@@ -111,26 +112,20 @@ class CutMesh:
         return (weights * values[self.corner_loops]).sum(axis=1)
 
 
-def _get(collection, attribute, dtype, count, width=1):
-    values = np.empty(count * width, dtype=dtype)
-    collection.foreach_get(attribute, values)
-    return values.reshape(count, width) if width > 1 else values
-
-
 def read_attributes(obj):
     """What the outputs inherit from `obj`: UV maps, colour attributes, vertex groups (as arrays)."""
     mesh = obj.data
     loops, points = len(mesh.loops), len(mesh.vertices)
-    uv_maps = [(layer.name, _get(layer.data, "uv", np.float32, loops, 2).astype(np.float64))
+    uv_maps = [(layer.name, get_array(layer.data, "uv", np.float32, loops, 2).astype(np.float64))
                for layer in mesh.uv_layers]
     colours = []
     for attribute in getattr(mesh, "color_attributes", ()):
         if attribute.domain in ('POINT', 'CORNER'):
             count = points if attribute.domain == 'POINT' else loops
             colours.append((attribute.name, attribute.data_type, attribute.domain,
-                            _get(attribute.data, "color", np.float32, count, 4).astype(np.float64)))
-    groups = [(group.name, blender_io.vertex_group_weights(obj, group.index)) for group in obj.vertex_groups
-              if not group.name.startswith(blender_io.GROUP_PREFIX)]
+                            get_array(attribute.data, "color", np.float32, count, 4).astype(np.float64)))
+    groups = [(group.name, label_input.vertex_group_weights(obj, group.index)) for group in obj.vertex_groups
+              if not group.name.startswith(outputs.GROUP_PREFIX)]
     return {"uv_maps": uv_maps, "colours": colours, "groups": groups,
             "active_uv": mesh.uv_layers.active_index if len(mesh.uv_layers) else -1}
 
@@ -177,7 +172,7 @@ def build_object(name, source, cut, polygons, attributes, mode, mark_sharp, crea
     for material in source_mesh.materials:
         mesh.materials.append(material)
     polygon_sources = cut.polygon_sources[polygons]
-    material_index = _get(source_mesh.polygons, "material_index", np.int32, len(source_mesh.polygons))
+    material_index = get_array(source_mesh.polygons, "material_index", np.int32, len(source_mesh.polygons))
     smooth = np.zeros(len(source_mesh.polygons), dtype=bool)
     source_mesh.polygons.foreach_get("use_smooth", smooth)
     mesh.polygons.foreach_set("material_index", material_index[polygon_sources])
@@ -198,7 +193,7 @@ def build_object(name, source, cut, polygons, attributes, mode, mark_sharp, crea
         if bpy.app.version >= (3, 5, 0):
             face_sets = mesh.attributes.new(FACE_SET_ATTRIBUTE, 'INT', 'FACE')
             face_sets.data.foreach_set("value", (np.searchsorted(np.unique(labels), labels) + 1).astype(np.int32))
-        edge_vertices = _get(mesh.edges, "vertices", np.int32, len(mesh.edges), 2)
+        edge_vertices = get_array(mesh.edges, "vertices", np.int32, len(mesh.edges), 2)
         global_edges = np.sort(used[edge_vertices], axis=1)
         curve = {tuple(edge) for edge in cut.curve_edges.tolist()}
         on_curve = np.array([tuple(edge) in curve for edge in global_edges.tolist()], dtype=bool)
@@ -223,11 +218,11 @@ def build_object(name, source, cut, polygons, attributes, mode, mark_sharp, crea
 def cut_object(obj, settings, mode='OBJECTS', mark_sharp=False, progress=None):
     """Refine `obj`'s base mesh (modifiers not applied: the outputs inherit its attributes) with `settings` (a
     properties.settings_dict), cut it and create the new objects (all or none). Returns them."""
-    job = operators.Job(obj, dict(settings, mesh_source='BASE'))
+    job = jobs.Job(obj, dict(settings, mesh_source='BASE'))
     job.run(progress)
     mesh = obj.data
-    loop_starts = _get(mesh.polygons, "loop_start", np.int64, len(mesh.polygons))
-    loop_vertices = _get(mesh.loops, "vertex_index", np.int64, len(mesh.loops))
+    loop_starts = get_array(mesh.polygons, "loop_start", np.int64, len(mesh.polygons))
+    loop_vertices = get_array(mesh.loops, "vertex_index", np.int64, len(mesh.loops))
     cut = CutMesh(job.mesh, job.result, loop_starts, loop_vertices)
     attributes = read_attributes(obj)
     created = []
@@ -260,9 +255,9 @@ class SEGREFINE_OT_cut(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        if not operators.poll_active_mesh(cls, context, ('OBJECT',)):
+        if not operator_utils.poll_active_mesh(cls, context, ('OBJECT',)):
             return False
-        if operators.modal_state["running"]:
+        if refine_modal.modal_state["running"]:
             cls.poll_message_set("A refinement is running")
             return False
         return True
@@ -270,7 +265,7 @@ class SEGREFINE_OT_cut(bpy.types.Operator):
     def execute(self, context):
         settings = properties.settings_dict(context.scene.segrefine)
         obj = context.active_object
-        progress = operators.printing_progress(obj.name) if bpy.app.background else None
+        progress = jobs.printing_progress(obj.name) if bpy.app.background else None
         try:
             objects = cut_object(obj, settings, self.mode, self.mark_sharp, progress)
         except native.cancelled_exception():

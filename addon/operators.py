@@ -4,19 +4,13 @@
 background mode, and `segrefine.select_problems` (here).
 
 Operator -> settings dict -> plain functions (jobs.py: `prepare`, `refine_objects`, `write_all`): the same path
-serves the panel, `bpy.ops.segrefine.refine()` from scripts and cli.py. Their public names are gathered here too:
-the panel, cut.py, cli.py and the tests use them as `operators.<name>`.
+serves the panel, `bpy.ops.segrefine.refine()` from scripts and cli.py.
 """
 import bpy
 
-from .auto_segmentation import (  # noqa: F401
-    INITIAL_ATTRIBUTE, SEGREFINE_OT_auto_segment, auto_segment, auto_state, sdf_input, write_sdf_labels)
-from .jobs import (  # noqa: F401
-    Job, prepare, printing_progress, refine_objects, required_objects, result_messages, run_synchronously,
-    target_objects, write_all)
+from .auto_segmentation import SEGREFINE_OT_auto_segment
 from .mesh_input import mesh_problem, select_elements
-from .operator_utils import error_message, expected_errors, poll_active_mesh, tag_redraw  # noqa: F401
-from .refine_modal import modal_state  # noqa: F401
+from .operator_utils import error_message, expected_errors, poll_active_mesh
 from .refine_operator import SEGREFINE_OT_refine
 
 

@@ -2,8 +2,8 @@
 """The add-on's logic without bpy: label and colour conversions, the refine call and the mapping of its results back
 to the Blender mesh (polygons, vertices, local coordinates). The refine options are options.py's.
 
-Everything here works on numpy arrays, so it is tested with plain pytest. blender_io.py moves data between bpy and
-these arrays; operators.py and cli.py call `refine_mesh`.
+Everything here works on numpy arrays, so it is tested with plain pytest. mesh_input.py, label_input.py,
+colour_input.py and outputs.py move data between bpy and these arrays; jobs.py calls `refine_mesh`.
 """
 import time
 from dataclasses import dataclass, field

@@ -9,7 +9,7 @@ and values are the core's (options.py); the add-on gives them labels, descriptio
 import bpy
 from bpy.props import BoolProperty, EnumProperty, FloatProperty, IntProperty, PointerProperty, StringProperty
 
-from . import blender_io, options
+from . import colour_input, label_input, mesh_input, options
 
 # The panel's names for the core's enum values.
 VALUE_LABELS = {
@@ -92,14 +92,14 @@ def _search(function):
 class SegrefineSettings(bpy.types.PropertyGroup):
     segmentation_source: EnumProperty(
         name="Source", description="Where the initial segmentation comes from",
-        items=blender_io.SEGMENTATION_SOURCES, default='FACE_MAPS', **STATIC)
+        items=label_input.SEGMENTATION_SOURCES, default='FACE_MAPS', **STATIC)
     attribute_name: StringProperty(
         name="Attribute", description="INT face attribute (labels) or BOOLEAN face attribute (a region)",
         **_search(usable_face_attributes), **STATIC)
     vertex_group: StringProperty(name="Group", description="Vertex group used as the initial region", **STATIC)
     colour_source: EnumProperty(
         name="Colours", description="Colours for the colour criterion and for colour regions",
-        items=blender_io.COLOUR_SOURCES, default='NONE', **STATIC)
+        items=colour_input.COLOUR_SOURCES, default='NONE', **STATIC)
     colour_attribute: StringProperty(
         name="Attribute", description="Colour attribute (point or face corner) for the colour criterion",
         **_search(usable_colour_attributes), **STATIC)
@@ -112,7 +112,7 @@ class SegrefineSettings(bpy.types.PropertyGroup):
     mesh_source: EnumProperty(
         name="Mesh", description="Which mesh to refine: the evaluated one (modifiers applied, what the viewport "
         "shows) or the object's base mesh. Either way lengths are measured in world space (the object's scale "
-        "applied)", items=blender_io.MESH_SOURCES, default='EVALUATED', **STATIC)
+        "applied)", items=mesh_input.MESH_SOURCES, default='EVALUATED', **STATIC)
     criterion: option_property("criterion", "Criterion", "What the boundaries are attracted to")
     scheme: option_property("scheme", "Scheme", "Time stepping of the flow")
     band_rings: option_property("band_rings", "Band", "Width of the narrow band around the curves, in rings of faces",

@@ -32,7 +32,7 @@ def outcome(report):
 def summarise(report, labels_before, labels_after, names=None, mesh="", keep_segments=False):
     """The summary of a run: `report` the core's (user label values), `labels_before`/`labels_after` the segment
     labels present before and after (-1 = unlabelled is no segment), `names` the user's name of each label (default:
-    the number), `mesh` which mesh was refined (blender_io.mesh_description)."""
+    the number), `mesh` which mesh was refined (mesh_input.mesh_description)."""
     names = names or {}
 
     def named(labels):

@@ -7,7 +7,7 @@ import time
 import blf
 import bpy
 
-from . import blender_io, native, operators, properties, results
+from . import auto_segmentation, jobs, mesh_input, native, outputs, properties, refine_modal, results
 
 
 class SegrefinePanelMixin:
@@ -57,7 +57,7 @@ def wrapped_label(layout, context, text, icon='NONE', indent=0):
 
 def objects_line(context):
     """What Refine acts on, in a few words: the first object's name and how many more."""
-    objects = operators.target_objects(context)
+    objects = jobs.target_objects(context)
     if not objects:
         return "No mesh selected"
     return objects[0].name + (" + %d more" % (len(objects) - 1) if len(objects) > 1 else "")
@@ -97,7 +97,7 @@ class SEGREFINE_PT_main(SegrefinePanelMixin, bpy.types.Panel):
 
         column = layout.column()
         column.prop(settings, "mesh_source")
-        modifiers = blender_io.active_modifiers(obj) if mesh is not None else ()
+        modifiers = mesh_input.active_modifiers(obj) if mesh is not None else ()
         if modifiers:
             column.label(text=("Applies " if settings.mesh_source == 'EVALUATED' else "Ignores ")
                          + ", ".join(modifiers), icon='MODIFIER')
@@ -111,12 +111,12 @@ class SEGREFINE_PT_main(SegrefinePanelMixin, bpy.types.Panel):
             column.template_ID(settings, "image", open="image.open")
 
         layout.use_property_split = False
-        if operators.modal_state["running"]:
+        state = refine_modal.modal_state
+        if state["running"]:
             column = layout.column(align=True)
-            column.label(text="%s: %d%%" % (operators.modal_state["object"], 100 * operators.modal_state["fraction"]),
-                         icon='TIME')
+            column.label(text="%s: %d%%" % (state["object"], 100 * state["fraction"]), icon='TIME')
             if hasattr(column, "progress"):  # Blender 4.0+
-                column.progress(factor=operators.modal_state["fraction"], type='BAR')
+                column.progress(factor=state["fraction"], type='BAR')
             column.label(text="Esc cancels", icon='CANCEL')
             return
         row = layout.row()
@@ -136,7 +136,7 @@ class SEGREFINE_PT_auto_segment(SegrefineSubPanel, bpy.types.Panel):
         settings = context.scene.segrefine
         layout.prop(settings, "auto_segments")
         layout.prop(settings, "auto_smoothing")
-        state = operators.auto_state
+        state = auto_segmentation.auto_state
         if state["running"]:
             column = layout.column(align=True)
             column.label(text="%s: %.0f s" % (state["object"], time.monotonic() - state["started"]), icon='TIME')
@@ -152,10 +152,10 @@ class SEGREFINE_PT_results(SegrefineSubPanel, bpy.types.Panel):
 
     @classmethod
     def poll(cls, context):
-        return blender_io.last_results(context.active_object) is not None
+        return outputs.last_results(context.active_object) is not None
 
     def draw(self, context):
-        summary = blender_io.last_results(context.active_object)
+        summary = outputs.last_results(context.active_object)
         box = self.layout.box()
         for text, icon in results.rows(summary):
             wrapped_label(box, context, text, icon, indent=1)

@@ -153,8 +153,8 @@ def polygon_boundary_curves(mesh, polygon_labels):
 
 def curve_object(name, curves, colour, bevel, parent=None):
     """A bevelled POLY curve object built as the add-on builds its outputs (load_addon first)."""
-    blender_io = importlib.import_module("segrefine.blender_io")
-    curve = blender_io.build_curve_data(name, [item for item in curves if len(item["points"]) >= 2], bevel)
+    outputs = importlib.import_module("segrefine.outputs")
+    curve = outputs.build_curve_data(name, [item for item in curves if len(item["points"]) >= 2], bevel)
     material = bpy.data.materials.new(name)
     material.diffuse_color = (*colour, 1.0)
     curve.materials.append(material)
@@ -329,7 +329,7 @@ def segment_figure(package, figure, clusters):
     bpy.context.view_layer.objects.active = figure
     if bpy.ops.segrefine.auto_segment() != {'FINISHED'}:
         raise SystemExit("demo: auto-segment failed")
-    initial = face_attribute(figure, package.operators.INITIAL_ATTRIBUTE)
+    initial = face_attribute(figure, package.auto_segmentation.INITIAL_ATTRIBUTE)
     print("demo: SDF segmentation: %d segments" % len(np.unique(initial)), flush=True)
     return initial
 
@@ -417,8 +417,8 @@ def main(argv):
           flush=True)
     initial = segment_figure(package, figure, arguments.clusters)
     jobs, refine_seconds = refine_figure(package, arguments.max_steps, arguments.scheme)
-    refined = face_attribute(figure, package.blender_io.LABEL_ATTRIBUTE)
-    refined_curves = bpy.data.objects[package.blender_io.output_name(figure)]
+    refined = face_attribute(figure, package.outputs.LABEL_ATTRIBUTE)
+    refined_curves = bpy.data.objects[package.outputs.output_name(figure)]
     refined_curves.data.materials[0].diffuse_color = (*BLUE, 1.0)
     edge = mean_edge_length(figure)
     initial_curves = curve_object("Figure_initial", polygon_boundary_curves(figure.data, initial), RED,

@@ -39,7 +39,7 @@ def surface_distance(obj, world_points):
 
 
 def outputs_of(addon, obj):
-    return addon.blender_io.find_outputs(obj)
+    return addon.outputs.find_outputs(obj)
 
 
 def test_outputs_on_surface_after_moving_and_rotating(addon, fake, grid):
@@ -51,10 +51,10 @@ def test_outputs_on_surface_after_moving_and_rotating(addon, fake, grid):
     assert [m.name for m in curve_object.data.materials] == ["Grid_segrefine"]
     assert all(spline.type == 'POLY' for spline in curve_object.data.splines)
     assert len(curve_object.data.splines) == 8 + 5  # the stand-in: one curve per boundary edge (x = -1/4, y = 1/4)
-    before = addon.blender_io.world_points(curve_object)
+    before = addon.outputs.world_points(curve_object)
     assert surface_distance(grid, before).max() < 1e-5
     move_and_rotate(grid)
-    after = addon.blender_io.world_points(curve_object)
+    after = addon.outputs.world_points(curve_object)
     assert np.abs(after - before).max() > 0.5  # the curves followed the object
     assert surface_distance(grid, after).max() < 1e-5
 
@@ -215,7 +215,7 @@ def test_curves_look_the_same_at_any_scale_and_resolution(addon, fake, scene, ra
     diagonal = Vector(sphere.dimensions).length
     assert curve.data.bevel_depth == pytest.approx(0.004 * diagonal, rel=1e-3)  # 0.4 % of the diagonal
     material = curve.data.materials[0]
-    colour = addon.blender_io.CURVE_COLOUR
+    colour = addon.outputs.CURVE_COLOUR
     assert tuple(material.diffuse_color)[:3] == pytest.approx(colour)
     inputs = material.node_tree.nodes["Principled BSDF"].inputs
     emission = inputs.get("Emission Color") or inputs.get("Emission")
@@ -224,6 +224,6 @@ def test_curves_look_the_same_at_any_scale_and_resolution(addon, fake, scene, ra
 
 def test_the_preview_colour_stands_apart_from_the_selection_and_the_outputs(addon):
     theme = bpy.context.preferences.themes[0].view_3d
-    preview = np.array(addon.blender_io.PREVIEW_COLOUR)
-    for other in (theme.object_active, theme.object_selected, theme.edge_select, addon.blender_io.CURVE_COLOUR):
+    preview = np.array(addon.outputs.PREVIEW_COLOUR)
+    for other in (theme.object_active, theme.object_selected, theme.edge_select, addon.outputs.CURVE_COLOUR):
         assert np.abs(preview - np.array(other)[:3]).max() > 0.5, tuple(other)

@@ -24,13 +24,13 @@ def use_attribute(scene, name="parts", max_steps=200):
 
 def run(addon, obj):
     settings = addon.properties.settings_dict(bpy.context.scene.segrefine)
-    return addon.operators.run_synchronously(bpy.context, [obj], settings)[0]
+    return addon.jobs.run_synchronously(bpy.context, [obj], settings)[0]
 
 
 def curve_world_points(addon, obj):
-    curves, _, _ = addon.blender_io.find_outputs(obj)
+    curves, _, _ = addon.outputs.find_outputs(obj)
     assert len(curves) == 1
-    return addon.blender_io.world_points(curves[0])
+    return addon.outputs.world_points(curves[0])
 
 
 def world_surface_distance(mesh_arrays, matrix_world, points):
@@ -66,7 +66,6 @@ def edit_mode_bmesh(obj):
 
 
 def test_edit_mode_attribute_colours_and_materials_are_read_as_edited(addon, scene):
-    io = addon.blender_io
     grid = grid_object(segments=6)
     set_face_int_attribute(grid, "parts", np.zeros(36))
     grid.data.color_attributes.new("paint", 'FLOAT_COLOR', 'POINT')
@@ -86,9 +85,9 @@ def test_edit_mode_attribute_colours_and_materials_are_read_as_edited(addon, sce
         vertex[paint] = (*linear[vertex.index], 1.0)
     bmesh.update_edit_mesh(grid.data)
     assert len(grid.data.attributes["parts"].data) == 0  # Edit Mode keeps the data where obj.data does not show it
-    assert io.read_face_labels(grid, 'ATTRIBUTE', "parts").tolist() == (labels + 10).tolist()
-    assert io.read_face_labels(grid, 'MATERIAL').tolist() == labels.tolist()
-    colours = io.read_colours(grid, io.read_mesh(grid), 'ATTRIBUTE', "paint")
+    assert addon.label_input.read_face_labels(grid, 'ATTRIBUTE', "parts").tolist() == (labels + 10).tolist()
+    assert addon.label_input.read_face_labels(grid, 'MATERIAL').tolist() == labels.tolist()
+    colours = addon.colour_input.read_colours(grid, addon.mesh_input.read_mesh(grid), 'ATTRIBUTE', "paint")
     assert np.isfinite(colours["vertex_colours"]).all()
     assert np.abs(colours["vertex_colours"] - srgb).max() < 1e-5
     assert grid.mode == 'EDIT'
@@ -214,7 +213,7 @@ def test_quad_whose_triangulation_doubles_an_edge_is_split_the_other_way(addon, 
     obj.data.calc_loop_triangles()
     blender_F = np.array([tuple(t.vertices) for t in obj.data.loop_triangles])
     assert triangle_edge_uses(blender_F).max() > 2  # the core would call edge a-c non-manifold
-    arrays = addon.blender_io.read_mesh(obj)
+    arrays = addon.mesh_input.read_mesh(obj)
     assert triangle_edge_uses(arrays.F).tolist() == [2] * 6
     assert np.bincount(arrays.triangle_polygons).tolist() == [2, 1, 1]
     loop_vertices = np.array([loop.vertex_index for loop in obj.data.loops])
@@ -232,7 +231,7 @@ def test_quad_with_a_zero_area_triangle_is_split_the_other_way(addon, scene):
     mesh.update()
     mesh.calc_loop_triangles()
     assert min(t.area for t in mesh.loop_triangles) < 1e-9  # Blender splits the quad along corners 0-2
-    arrays = addon.blender_io.read_mesh(grid)
+    arrays = addon.mesh_input.read_mesh(grid)
     areas = addon.pipeline.triangle_areas(arrays.V, arrays.F)
     assert areas.min() > 1e-3
     assert {frozenset(t) for t in arrays.F[arrays.triangle_polygons == target].tolist()} == {
@@ -271,7 +270,7 @@ def test_zero_area_face_refused_with_its_polygon_and_selectable(addon, scene):
     with pytest.raises(RuntimeError, match=r"1 polygon of zero area \(polygon %d\).*Degenerate Dissolve" % target):
         bpy.ops.segrefine.refine()
     assert snapshot() == before
-    error, _ = addon.blender_io.mesh_problem(grid)
+    error, _ = addon.mesh_input.mesh_problem(grid)
     assert error.polygons == [target] and max(error.polygons) < len(grid.data.polygons)
     bpy.ops.segrefine.select_problems()
     assert grid.mode == 'EDIT'
@@ -299,7 +298,7 @@ def test_edge_of_three_faces_refused_with_blender_indices_and_selectable(addon, 
     use_attribute(scene)
     with pytest.raises(RuntimeError, match=r"1 edge of more than two faces \(edge %d, between vertices" % edge_index):
         bpy.ops.segrefine.refine()
-    error, _ = addon.blender_io.mesh_problem(grid)
+    error, _ = addon.mesh_input.mesh_problem(grid)
     assert error.edges == [edge_index] and len(error.polygons) == 3
     assert all(p < len(mesh.polygons) for p in error.polygons) and all(v < len(mesh.vertices) for v in error.vertices)
     bpy.ops.segrefine.select_problems()
@@ -313,7 +312,7 @@ def test_vertex_joining_two_fans_refused_with_its_index(addon, scene):
     mesh = bpy.data.meshes.new("Bowtie")
     mesh.from_pydata([(0, 0, 0), (1, 0, 0), (1, 1, 0), (-1, 0, 0), (-1, -1, 0)], [], [(0, 1, 2), (0, 3, 4)])
     obj = link(bpy.data.objects.new("Bowtie", mesh))
-    error, _ = addon.blender_io.mesh_problem(obj)
+    error, _ = addon.mesh_input.mesh_problem(obj)
     assert error.vertices == [0] and "1 vertex where separate fans of faces meet (vertex 0)" in str(error)
 
 
@@ -323,7 +322,6 @@ def test_vertex_joining_two_fans_refused_with_its_index(addon, scene):
                                     'COLOUR_REGIONS'])
 def test_every_source_reads_the_same_from_the_evaluated_mesh(addon, scene, source):
     """The default (evaluated) mesh of an object without modifiers carries every input the base mesh does."""
-    io = addon.blender_io
     grid = grid_object(segments=6)
     centres = polygon_centres(grid)
     labels = np.where(centres[:, 0] > 0.2, 1, np.where(centres[:, 1] > 0.0, 2, 0)).astype(np.int32)
@@ -346,10 +344,10 @@ def test_every_source_reads_the_same_from_the_evaluated_mesh(addon, scene, sourc
     palette = np.array([[0.8, 0.1, 0.1, 1.0], [0.1, 0.8, 0.1, 1.0], [0.1, 0.1, 0.8, 1.0]], np.float32)
     paint.data.foreach_set("color", np.repeat(palette[labels], 4, axis=0).ravel())
     arguments = dict(attribute_name="parts", vertex_group="region", colour_source='ATTRIBUTE', colour_attribute="paint")
-    base = io.read_face_labels(grid, source, **arguments)
-    with io.readable_mesh(grid, 'EVALUATED') as evaluated:
+    base = addon.label_input.read_face_labels(grid, source, **arguments)
+    with addon.mesh_input.readable_mesh(grid, 'EVALUATED') as evaluated:
         assert evaluated is not grid.data
-        assert io.read_face_labels(grid, source, mesh=evaluated, **arguments).tolist() == base.tolist()
+        assert addon.label_input.read_face_labels(grid, source, mesh=evaluated, **arguments).tolist() == base.tolist()
     assert len(np.unique(base)) >= 2
 
 
@@ -374,15 +372,15 @@ def test_subdivision_surface_refines_what_the_viewport_shows(addon, scene):
     assert len(evaluated.data.polygons) == job.mesh.polygon_count
     points = curve_world_points(addon, sphere)
     assert world_surface_distance(job.mesh, sphere.matrix_world, points).max() < 1e-5
-    base_arrays = addon.blender_io.read_mesh(sphere)
+    base_arrays = addon.mesh_input.read_mesh(sphere)
     assert world_surface_distance(base_arrays, sphere.matrix_world, points).max() > 1e-3  # not on the cage
     assert snapshot()["mesh " + sphere.data.name][1:] == base[1:]
     values = written_labels(sphere)
     assert len(values) == base_polygons and set(values.tolist()) == {3, 7}
     assert "evaluated mesh (Subdivision; labels mapped to the base mesh)" in job.line()
-    curves, _, _ = addon.blender_io.find_outputs(sphere)
-    assert addon.blender_io.last_run_mesh(sphere) == curves[0]["segrefine_mesh"]
-    assert "Subdivision" in addon.blender_io.last_run_mesh(sphere)
+    curves, _, _ = addon.outputs.find_outputs(sphere)
+    assert addon.outputs.last_run_mesh(sphere) == curves[0]["segrefine_mesh"]
+    assert "Subdivision" in addon.outputs.last_run_mesh(sphere)
 
 
 def test_base_mesh_option_ignores_the_modifier(addon, scene):

@@ -30,17 +30,17 @@ def sphere(scene):
 
 def run(addon, obj):
     settings = addon.properties.settings_dict(bpy.context.scene.segrefine)
-    return addon.operators.run_synchronously(bpy.context, [obj], settings)[0]
+    return addon.jobs.run_synchronously(bpy.context, [obj], settings)[0]
 
 
 def test_refine_outputs_on_surface_and_follow_transform(addon, sphere):
     job = run(addon, sphere)
-    curves, groups, attribute = addon.blender_io.find_outputs(sphere)
+    curves, groups, attribute = addon.outputs.find_outputs(sphere)
     assert len(curves) == 1 and len(curves[0].data.splines) == len(job.result.curves) >= 1
     assert all(spline.type == 'POLY' for spline in curves[0].data.splines)
-    assert surface_distance(sphere, addon.blender_io.world_points(curves[0])).max() < 1e-5
+    assert surface_distance(sphere, addon.outputs.world_points(curves[0])).max() < 1e-5
     move_and_rotate(sphere)
-    assert surface_distance(sphere, addon.blender_io.world_points(curves[0])).max() < 1e-5
+    assert surface_distance(sphere, addon.outputs.world_points(curves[0])).max() < 1e-5
     report = job.result.report
     for key in ("steps", "converged", "reason", "curve_count", "curve_length"):
         assert key in report
@@ -48,7 +48,7 @@ def test_refine_outputs_on_surface_and_follow_transform(addon, sphere):
 
 def test_refine_labels_in_groups_and_attribute(addon, sphere):
     job = run(addon, sphere)
-    _, groups, attribute = addon.blender_io.find_outputs(sphere)
+    _, groups, attribute = addon.outputs.find_outputs(sphere)
     values = np.empty(len(sphere.data.polygons), np.int32)
     attribute.data.foreach_get("value", values)
     assert values.tolist() == job.result.polygon_labels.tolist()
@@ -78,7 +78,7 @@ def test_refine_bad_mesh_reports_and_changes_nothing(addon, sphere):
 
 def test_refine_cancel_from_progress(addon, sphere):
     native = addon.native.get()
-    job = addon.operators.prepare([sphere], addon.properties.settings_dict(bpy.context.scene.segrefine))[0]
+    job = addon.jobs.prepare([sphere], addon.properties.settings_dict(bpy.context.scene.segrefine))[0]
     calls = []
 
     def progress(fraction, curves):
@@ -86,7 +86,7 @@ def test_refine_cancel_from_progress(addon, sphere):
         return False
     with pytest.raises(native.Cancelled):
         job.run(progress)
-    assert calls and addon.blender_io.find_outputs(sphere) == ([], [], None)
+    assert calls and addon.outputs.find_outputs(sphere) == ([], [], None)
 
 
 def blender_command(*arguments):

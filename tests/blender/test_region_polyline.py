@@ -30,7 +30,7 @@ def circle(z, radius, count=40):
 
 
 def centres_and_areas(addon, obj):
-    arrays = addon.blender_io.read_mesh(obj)
+    arrays = addon.mesh_input.read_mesh(obj)
     return arrays, arrays.V[arrays.F].mean(axis=1), addon.pipeline.triangle_areas(arrays.V, arrays.F)
 
 
@@ -66,13 +66,13 @@ def test_region_from_polyline_cap_and_smaller_side(addon, scene):
 
 def test_region_from_polyline_errors(addon, scene):
     sphere = sphere_object(subdivisions=3)
-    arrays = addon.blender_io.read_mesh(sphere)
+    arrays = addon.mesh_input.read_mesh(sphere)
     with pytest.raises(ValueError, match="at least 3 points"):
         addon.pipeline.region_from_polyline(arrays.V, arrays.F, circle(0.5, 0.8, count=2))
     with pytest.raises(ValueError, match="fewer than 3 distinct"):
         addon.pipeline.region_from_polyline(arrays.V, arrays.F, circle(0.999, 0.01))
     bpy.ops.mesh.primitive_torus_add(major_radius=1.0, minor_radius=0.35, major_segments=24, minor_segments=12)
-    torus = addon.blender_io.read_mesh(bpy.context.active_object)
+    torus = addon.mesh_input.read_mesh(bpy.context.active_object)
     angles = np.linspace(0, 2 * math.pi, 16, endpoint=False)
     around_tube = np.stack([1 + 0.35 * np.cos(angles), np.zeros(16), 0.35 * np.sin(angles)], axis=1)
     with pytest.raises(ValueError, match="does not separate"):
@@ -91,15 +91,15 @@ def test_curve_source_bezier_in_world_space_and_inputs_unchanged(addon, scene):
     bpy.context.view_layer.objects.active = sphere
     bpy.context.view_layer.update()
     before = snapshot()
-    labels = addon.blender_io.read_face_labels(sphere, 'CURVE', region_curve=ring)
+    labels = addon.label_input.read_face_labels(sphere, 'CURVE', region_curve=ring)
     assert snapshot() == before
     arrays, centres, areas = centres_and_areas(addon, sphere)
     polygon_labels = labels  # an icosphere's polygons are its triangles
     assert_cap(polygon_labels, centres, areas, height, edge_length(arrays))
-    with pytest.raises(addon.blender_io.InputError, match="choose a curve"):
-        addon.blender_io.read_face_labels(sphere, 'CURVE')
-    with pytest.raises(addon.blender_io.InputError, match="not a curve"):
-        addon.blender_io.read_face_labels(sphere, 'CURVE', region_curve=sphere)
+    with pytest.raises(addon.mesh_input.InputError, match="choose a curve"):
+        addon.label_input.read_face_labels(sphere, 'CURVE')
+    with pytest.raises(addon.mesh_input.InputError, match="not a curve"):
+        addon.label_input.read_face_labels(sphere, 'CURVE', region_curve=sphere)
 
 
 def paint_two_colours(obj, height):
@@ -132,7 +132,7 @@ def test_refine_colour_from_curve_region_through_operator(addon, scene):
     assert bpy.ops.segrefine.refine() == {'FINISHED'}
     assert np.array([tuple(p.co) for p in bpy.data.objects["Ring"].data.splines[0].points]).tolist() \
         == ring_points.tolist()  # the input curve is untouched
-    curves, groups, attribute = addon.blender_io.find_outputs(sphere)
+    curves, groups, attribute = addon.outputs.find_outputs(sphere)
     assert len(curves) == 1 and len(curves[0].data.splines) >= 1
     labels = np.empty(len(sphere.data.polygons), np.int32)
     attribute.data.foreach_get("value", labels)
@@ -173,8 +173,8 @@ def test_refine_constriction_from_curve_region_through_operator(addon, scene):
     settings.max_steps = 1500
     bpy.context.view_layer.objects.active = capsule
     assert bpy.ops.segrefine.refine() == {'FINISHED'}
-    curves, _, _ = addon.blender_io.find_outputs(capsule)
-    points = addon.blender_io.world_points(curves[0])
+    curves, _, _ = addon.outputs.find_outputs(capsule)
+    points = addon.outputs.world_points(curves[0])
     assert len(curves[0].data.splines) == 1
     # It settled at the neck (z = 0, radius 0.5): within a few edges of it.
     assert abs(points[:, 2].mean()) < 0.15, points[:, 2].mean()

@@ -23,7 +23,7 @@ def painted(scene):
 
 def test_results_name_the_vanished_segment(addon, painted, capfd):
     assert bpy.ops.segrefine.refine() == {'FINISHED'}
-    summary = addon.blender_io.last_results(painted)
+    summary = addon.outputs.last_results(painted)
     assert summary["segments_before"] == 3 and summary["segments_after"] == 2
     assert summary["vanished"] == ["Button"] and summary["split"] == [] and summary["merged"] == []
     assert summary["converged"] and summary["advice"] == ""
@@ -42,7 +42,7 @@ def test_results_say_what_to_do_at_the_step_cap(addon, painted):
     bpy.context.scene.segrefine.max_steps = 40
     bpy.context.scene.segrefine.mesh_source = 'BASE'
     assert bpy.ops.segrefine.refine() == {'FINISHED'}
-    summary = addon.blender_io.last_results(painted)
+    summary = addon.outputs.last_results(painted)
     assert not summary["converged"] and summary["steps"] == 40
     assert "raise Max Steps" in summary["advice"] and summary["mesh"] == "base mesh"
     assert summary["warnings"][0].startswith("Stopped at the step cap (40 steps)")
@@ -51,11 +51,11 @@ def test_results_say_what_to_do_at_the_step_cap(addon, painted):
 def test_a_second_run_replaces_the_results(addon, painted):
     bpy.context.scene.segrefine.keep_segments = True
     assert bpy.ops.segrefine.refine() == {'FINISHED'}
-    summary = addon.blender_io.last_results(painted)
+    summary = addon.outputs.last_results(painted)
     assert summary["vanished"] == [] and summary["segments_after"] == 3 and summary["warnings"] == []
 
 
 def test_the_redo_options_override_the_panel_for_one_run(addon, painted):
     assert bpy.ops.segrefine.refine(keep_segments=True) == {'FINISHED'}
-    assert addon.blender_io.last_results(painted)["vanished"] == []
+    assert addon.outputs.last_results(painted)["vanished"] == []
     assert not bpy.context.scene.segrefine.keep_segments

@@ -27,10 +27,10 @@ def test_a_camera_active_with_two_meshes_selected_refines_both(addon, two_grids)
     bpy.context.scene.collection.objects.link(camera)
     camera.select_set(True)
     bpy.context.view_layer.objects.active = camera
-    assert [obj.name for obj in addon.operators.target_objects(bpy.context)] == ["First", "Second"]
+    assert [obj.name for obj in addon.jobs.target_objects(bpy.context)] == ["First", "Second"]
     assert bpy.ops.segrefine.refine() == {'FINISHED'}
     for obj in two_grids:
-        assert [curve.name for curve in addon.blender_io.find_outputs(obj)[0]] == [obj.name + "_segrefine"]
+        assert [curve.name for curve in addon.outputs.find_outputs(obj)[0]] == [obj.name + "_segrefine"]
     assert "Camera_segrefine" not in bpy.data.objects
 
 
@@ -41,10 +41,10 @@ def test_the_active_mesh_comes_first_and_unselected_meshes_are_left_alone(addon,
     first.select_set(True)
     second.select_set(True)
     bpy.context.view_layer.objects.active = second
-    assert [obj.name for obj in addon.operators.target_objects(bpy.context)] == ["Second", "First"]
+    assert [obj.name for obj in addon.jobs.target_objects(bpy.context)] == ["Second", "First"]
     for obj in (first, second, third):
         obj.select_set(False)
-    assert [obj.name for obj in addon.operators.target_objects(bpy.context)] == ["Second"]  # the active mesh alone
+    assert [obj.name for obj in addon.jobs.target_objects(bpy.context)] == ["Second"]  # the active mesh alone
 
 
 def test_rename_then_rerun_leaves_one_output_curve(addon, two_grids):
@@ -53,12 +53,12 @@ def test_rename_then_rerun_leaves_one_output_curve(addon, two_grids):
     bpy.context.view_layer.objects.active = first
     assert bpy.ops.segrefine.refine() == {'FINISHED'}
     first.name = "Renamed"
-    assert [curve.name for curve in addon.blender_io.find_outputs(first)[0]] == ["First_segrefine"]
+    assert [curve.name for curve in addon.outputs.find_outputs(first)[0]] == ["First_segrefine"]
     assert bpy.ops.segrefine.refine() == {'FINISHED'}
     curves = [obj for obj in bpy.data.objects if obj.type == 'CURVE']
     assert [curve.name for curve in curves] == ["Renamed_segrefine"]
-    assert curves[0].parent == first and curves[0][addon.blender_io.OUTPUT_TAG] == first
-    assert addon.blender_io.last_results(first) is not None
+    assert curves[0].parent == first and curves[0][addon.outputs.OUTPUT_TAG] == first
+    assert addon.outputs.last_results(first) is not None
 
 
 def test_a_duplicate_gets_outputs_of_its_own(addon, two_grids):
@@ -73,7 +73,7 @@ def test_a_duplicate_gets_outputs_of_its_own(addon, two_grids):
     first.select_set(False)
     copy.select_set(True)
     bpy.context.view_layer.objects.active = copy
-    assert addon.blender_io.find_outputs(copy)[0] == []
+    assert addon.outputs.find_outputs(copy)[0] == []
     assert bpy.ops.segrefine.refine() == {'FINISHED'}
-    assert [c.name for c in addon.blender_io.find_outputs(first)[0]] == ["First_segrefine"]
-    assert [c.name for c in addon.blender_io.find_outputs(copy)[0]] == ["Copy_segrefine"]
+    assert [c.name for c in addon.outputs.find_outputs(first)[0]] == ["First_segrefine"]
+    assert [c.name for c in addon.outputs.find_outputs(copy)[0]] == ["Copy_segrefine"]

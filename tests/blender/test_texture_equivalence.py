@@ -3,7 +3,7 @@
 
 A UV sphere (its UV map squeezed into v in [0.1, 0.9] so that the image's repeat never blends its top and bottom rows)
 is painted through an image in two colours with a wavy boundary v = b(u). The same cap is refined with the colour
-criterion twice: once with the colours read by the add-on's IMAGE source (blender_io.read_colours: bilinear samples
+criterion twice: once with the colours read by the add-on's IMAGE source (colour_input.read_colours: bilinear samples
 at the corners), once with per-corner colours computed analytically from the painting rule at the corner UVs. The
 image is coarse (64 texels a side, about one and a half per mesh edge), so the bilinear samples of corners within a
 texel of the boundary blend the two colours (about 2 % of the corners here) where the analytic ones do not; still the
@@ -72,8 +72,8 @@ def test_image_texture_gives_the_curves_of_equivalent_corner_colours(addon, scen
     start = time.perf_counter()
     obj = uv_sphere()
     image = painted_image()
-    arrays = addon.blender_io.read_mesh(obj)
-    from_image = addon.blender_io.read_colours(obj, arrays, 'IMAGE', image=image)["corner_colours"]
+    arrays = addon.mesh_input.read_mesh(obj)
+    from_image = addon.colour_input.read_colours(obj, arrays, 'IMAGE', image=image)["corner_colours"]
     uv = np.empty(len(obj.data.loops) * 2, np.float32)
     obj.data.uv_layers.active.data.foreach_get("uv", uv)
     corner_uv = uv.reshape(-1, 2).astype(np.float64)[arrays.triangle_loops]  # (m, 3, 2)

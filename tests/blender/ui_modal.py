@@ -96,35 +96,34 @@ def set_up(window, area, region):
 
 def cancel_long_run(window, area, region):
     """1. A long run: progress advances, the preview updates, Esc cancels, nothing changed."""
-    operators = segrefine.operators
     # The core may converge in well under a second: slow its progress callbacks (in the worker thread, GIL released)
     # so that there is time to watch the progress and press Esc.
-    original_run = operators.Job.run
+    original_run = segrefine.jobs.Job.run
 
     def slow_run(job, progress=None):
         def slowed(fraction, curves):
             time.sleep(0.25)
             return progress(fraction, curves)
         return original_run(job, slowed if progress else None)
-    operators.Job.run = slow_run
+    segrefine.jobs.Job.run = slow_run
     before = snapshot()
     with bpy.context.temp_override(window=window, area=area, region=region):
         status = bpy.ops.segrefine.refine('INVOKE_DEFAULT')
     if status != {'RUNNING_MODAL'}:
         fail("the operator did not start modally: %s" % status)
-    yield from watch_progress(operators.modal_state)
+    yield from watch_progress(segrefine.refine_modal.modal_state)
     check_layout(window, area, [segrefine.ui.SEGREFINE_PT_main])
     window.event_simulate(type='ESC', value='PRESS')
     window.event_simulate(type='ESC', value='RELEASE')
     start = time.monotonic()
-    while operators.modal_state["running"] and time.monotonic() - start < 10:
+    while segrefine.refine_modal.modal_state["running"] and time.monotonic() - start < 10:
         yield 0.1
-    if operators.modal_state["running"]:
+    if segrefine.refine_modal.modal_state["running"]:
         fail("Esc did not cancel the run")
     if snapshot() != before:
         fail("the cancelled run changed the scene")
     log("Esc cancelled after %.2f s; the scene is unchanged" % (time.monotonic() - start))
-    operators.Job.run = original_run
+    segrefine.jobs.Job.run = original_run
 
 
 def watch_progress(state):
@@ -152,14 +151,14 @@ def finish_and_undo(window, area, region, small):
     with bpy.context.temp_override(window=window, area=area, region=region):
         bpy.ops.ed.undo_push(message="segrefine select small")
     before = snapshot()
-    seconds = yield from click(window, area, region, bpy.ops.segrefine.refine, segrefine.operators.modal_state)
+    seconds = yield from click(window, area, region, bpy.ops.segrefine.refine, segrefine.refine_modal.modal_state)
     if "Small_segrefine" not in bpy.data.objects:
         fail("the finished run made no curve object")
     if not any(group.name.startswith("segrefine_") for group in bpy.data.objects["Small"].vertex_groups):
         fail("the finished run made no vertex groups")
     log("finished run in %.2f s: %d splines" % (seconds,
                                                len(bpy.data.objects["Small_segrefine"].data.splines)))
-    summary = segrefine.blender_io.last_results(small)
+    summary = segrefine.outputs.last_results(small)
     if summary is None or summary["vanished"] != ["2"] or summary["segments_before"] != 3:
         fail("the results do not name the vanished segment 2: %s" % summary)
     yield 0.3
@@ -179,7 +178,7 @@ def finish_and_undo(window, area, region, small):
 
 def redo_keep_segments(window, area, region):
     """3. The redo panel offers the artist's options; changing one there runs again with it."""
-    yield from click(window, area, region, bpy.ops.segrefine.refine, segrefine.operators.modal_state)
+    yield from click(window, area, region, bpy.ops.segrefine.refine, segrefine.refine_modal.modal_state)
     operator = bpy.context.window_manager.operators[-1]
     if operator.bl_idname != "SEGREFINE_OT_refine":
         fail("the finished run is not the last operator (no redo panel): %s" % operator.bl_idname)
@@ -191,7 +190,7 @@ def redo_keep_segments(window, area, region):
     with bpy.context.temp_override(window=window, area=area, region=region):
         bpy.ops.ed.undo_redo()
     yield 0.3
-    summary = segrefine.blender_io.last_results(bpy.data.objects["Small"])
+    summary = segrefine.outputs.last_results(bpy.data.objects["Small"])
     if summary is None or summary["vanished"] or len(bpy.data.objects) != 3:
         fail("redo with Keep Segments kept no segment: %s" % summary)
     log("redo with Keep Segments: segments %d -> %d" % (summary["segments_before"], summary["segments_after"]))
@@ -223,7 +222,6 @@ class SlowSdf:
 
 
 def auto_segment_cancel(window, area, region, obj):
-    operators = segrefine.operators
     settings = bpy.context.scene.segrefine
     settings.segmentation_source, settings.attribute_name = 'MATERIAL', ""
     obj_name = obj.name  # undo steps replace the object's Python reference
@@ -237,19 +235,20 @@ def auto_segment_cancel(window, area, region, obj):
     if status != {'RUNNING_MODAL'}:
         fail("Auto-segment did not start modally: %s" % status)
     yield 1.0
-    if not operators.auto_state["running"]:
+    if not segrefine.auto_segmentation.auto_state["running"]:
         fail("Auto-segment ended before Esc")
     check_layout(window, area, [segrefine.ui.SEGREFINE_PT_auto_segment])
     window.event_simulate(type='ESC', value='PRESS')
     window.event_simulate(type='ESC', value='RELEASE')
     yield 0.3
-    if operators.auto_state["running"]:
+    if segrefine.auto_segmentation.auto_state["running"]:
         fail("Esc did not cancel Auto-segment")
     yield 3.0  # the abandoned SDF call ends meanwhile: its result must not reach the scene
     if snapshot() != before or (settings.segmentation_source, settings.attribute_name) != ('MATERIAL', ""):
         fail("the cancelled Auto-segment changed the scene or the settings")
     log("Esc cancelled Auto-segment; the scene and the settings are unchanged")
-    seconds = yield from click(window, area, region, bpy.ops.segrefine.auto_segment, operators.auto_state)
+    seconds = yield from click(window, area, region, bpy.ops.segrefine.auto_segment,
+                               segrefine.auto_segmentation.auto_state)
     segrefine.native.set_module(None)
     if "segrefine_initial" not in bpy.data.objects[obj_name].data.attributes \
             or settings.attribute_name != "segrefine_initial":

@@ -96,9 +96,9 @@ def steps():
         bpy.ops.segrefine.refine('INVOKE_DEFAULT', True)
     for _ in range(600):
         yield 0.2
-        if not segrefine.operators.modal_state["running"]:
+        if not segrefine.refine_modal.modal_state["running"]:
             break
-    summary = segrefine.blender_io.last_results(obj)
+    summary = segrefine.outputs.last_results(obj)
     if summary is None or summary["vanished"] != ["Patch"]:
         fail("the run did not end as the pictures show it: %s" % summary)
     obj.select_set(False)  # the selection outline would hide the curve's colour
