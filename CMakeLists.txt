@@ -66,7 +66,9 @@ if(SEGREFINE_SANITIZE)
   endforeach()
   list(APPEND SEGREFINE_SCHEMA_ENV LD_PRELOAD=${SEGREFINE_asan}:${SEGREFINE_ubsan} ASAN_OPTIONS=detect_leaks=0)
 endif()
+# Staged anew each build, so a module removed from addon/ is not packaged from an old copy.
 add_custom_target(addon_stage ALL
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${SEGREFINE_ADDON_STAGE}
   COMMAND ${CMAKE_COMMAND} -E make_directory ${SEGREFINE_ADDON_STAGE}
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/addon ${SEGREFINE_ADDON_STAGE}
   COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:_segrefine> ${SEGREFINE_ADDON_STAGE}/
@@ -79,6 +81,7 @@ add_custom_target(addon_stage ALL
 # which is the command line, nor build/addon, whose package of the same name is the Blender add-on.
 set(SEGREFINE_PYTHON_STAGE ${PROJECT_BINARY_DIR}/python)
 add_custom_target(python_stage ALL
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${SEGREFINE_PYTHON_STAGE}/segrefine
   COMMAND ${CMAKE_COMMAND} -E make_directory ${SEGREFINE_PYTHON_STAGE}/segrefine
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/python/segrefine ${SEGREFINE_PYTHON_STAGE}/segrefine
   COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:_segrefine> ${SEGREFINE_PYTHON_STAGE}/

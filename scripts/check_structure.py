@@ -94,7 +94,7 @@ def check(path):
 
 def main():
     listed = subprocess.run(["git", "ls-files", "*.cpp", "*.h", "*.py"], capture_output=True, text=True, check=True)
-    files = [Path(p) for p in listed.stdout.split()]
+    files = [Path(p) for p in listed.stdout.split() if Path(p).exists()]  # a deletion not yet committed
     stale = [f"{p}: {n or 'file'} is listed in ALLOWED but gone" for p, n in ALLOWED
              if not Path(p).exists() or (n and all(name != n for name, _, _ in functions_of(Path(p))))]
     problems = [p for f in files for p in check(f)] + stale

@@ -7,7 +7,7 @@
 1. generates a figure (body, head, two arms, two legs: overlapping ellipsoids joined into one object and merged by
    the voxel remesher into one closed manifold mesh with concave creases where the parts meet);
 2. auto-segments it with CGAL's SDF segmentation (`bpy.ops.segrefine.auto_segment`);
-3. refines that segmentation with `bpy.ops.segrefine.refine` (synchronous in background mode: progress lines);
+3. refines that segmentation on the refine operator's path (`jobs.run_synchronously`: progress lines);
 4. saves OUT/segrefine_demo.blend and OUT/segrefine_demo_report.json;
 5. renders a before/after picture (Workbench): left the SDF segmentation with its boundaries (along mesh edges) in
    red, right the refined segmentation with the refined curves in blue. OUT/demo_before_after.png, or
@@ -335,27 +335,15 @@ def segment_figure(package, figure, clusters):
 
 
 def refine_figure(package, max_steps, scheme):
-    """bpy.ops.segrefine.refine (background mode: synchronous, prints progress lines): (its jobs, its seconds)."""
+    """The refine operator's path (jobs.run_synchronously, what bpy.ops.segrefine.refine runs in background mode:
+    prints progress lines, writes the outputs): (its jobs, with the core's reports; its seconds)."""
     settings = bpy.context.scene.segrefine
     settings.criterion, settings.max_steps, settings.scheme = 'CONCAVITY', max_steps, scheme
     settings.curve_thickness = 0.45
-    # Keep the operator's jobs to print the core's report (the operator itself only prints a summary line).
-    jobs = []
-    run_synchronously = package.jobs.run_synchronously
-
-    def recording(*args, **kwargs):
-        jobs.extend(run_synchronously(*args, **kwargs))
-        return jobs
-    package.jobs.run_synchronously = recording
     started = time.perf_counter()
-    try:
-        result = bpy.ops.segrefine.refine()
-    finally:
-        package.jobs.run_synchronously = run_synchronously
-    seconds = time.perf_counter() - started
-    if result != {'FINISHED'}:
-        raise SystemExit("demo: refine failed")
-    return jobs, seconds
+    objects = package.jobs.required_objects(bpy.context, "")
+    jobs = package.jobs.run_synchronously(bpy.context, objects, package.properties.settings_dict(settings))
+    return jobs, time.perf_counter() - started
 
 
 def render_before_after(figure, labels, curve_objects, out, picture_dir):
@@ -424,7 +412,7 @@ def main(argv):
     initial_curves = curve_object("Figure_initial", polygon_boundary_curves(figure.data, initial), RED,
                                   0.45 * edge, parent=figure)
 
-    # The report: what the operator's run returned (the core's report), plus the demo's own numbers.
+    # The report: what the run returned (the core's report), plus the demo's own numbers.
     report = {
         "mesh": {"vertices": len(figure.data.vertices), "faces": len(figure.data.polygons), "mean_edge_length": edge},
         "initial_segments": int(len(np.unique(initial))),

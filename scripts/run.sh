@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Sets everything up and runs the main job on a built-in default: a generated figure, auto-segmented (CGAL SDF),
-# refined by the add-on's operator in background Blender; saves out/segrefine_demo.blend, renders a before/after
+# refined on the add-on's operator path in background Blender; saves out/segrefine_demo.blend, renders a before/after
 # picture (initial boundaries red, refined curves blue) and prints the report. See README.md, "Main job".
 #
 #   ./scripts/run.sh [--out DIR] [--update-docs] [--clusters K] [--max-steps N] [--scheme SEMI_IMPLICIT|EXPLICIT]
