@@ -33,6 +33,12 @@ void weight_flux(FluxWork& w);
 bool linearised_step(const FlowBand& band, const SparseMatrix& flux, const SparseMatrix& divergence, double dt,
                      const Vector* inverse_lumped, FluxWork& w, int& max_iterations);
 
+// A semi-implicit step whose solve stalls even in 8 substeps: LevelSetFlow::step reports it as a divergence (the
+// caller's time_step or the paper's W_div when one is in use, as for an explicit step).
+struct SolveStalled : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 // A semi-implicit step of length dt: advance(dt) solves one step into `update` (false when the solve stalled);
 // a stalled step (stiff rows, e.g. near the mesh boundary) is retried as 2, 4, 8 substeps, counted in retries.
 template <class Advance>
@@ -56,9 +62,7 @@ void semi_implicit_step(FlowBand& band, double dt, const Advance& advance, const
       return;
     }
   }
-  throw std::runtime_error(
-      "semi-implicit step: the linear solver did not converge even with 8 substeps; try the explicit "
-      "scheme");
+  throw SolveStalled("the semi-implicit solve did not converge even in 8 substeps");
 }
 
 }  // namespace segrefine

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "flow_scheme.h"
+#include "flux_step.h"
 #include "segrefine/cpu_clock.h"
 #include "weak_form.h"
 
@@ -158,16 +159,21 @@ double LevelSetFlow::phi(int v, int phase) const {
 }
 
 void LevelSetFlow::step() {
-  for (size_t b = 0; b < bands_.size(); ++b)
-    if (bands_[b].updated_rows > 0) scheme_->step(static_cast<int>(b), bands_[b]);
+  try {
+    for (size_t b = 0; b < bands_.size(); ++b)
+      if (bands_[b].updated_rows > 0) scheme_->step(static_cast<int>(b), bands_[b]);
+  } catch (const SolveStalled& stalled) {
+    throw_diverged(stalled.what());
+  }
   for (auto& band : bands_)
     for (const auto& m : band.mirrored) band.phi(m.row) = -bands_[m.band].phi(m.local);
   project();
 }
 
-void LevelSetFlow::throw_diverged() const {
-  // An explicit step above the mesh's stability limit makes phi grow without bound (then NaN); a caller's
-  // time_step gets no mass scaling, so that is the caller's option to change.
+void LevelSetFlow::throw_diverged(const char* cause) const {
+  // An explicit step above the mesh's stability limit makes phi grow without bound (then NaN), a semi-implicit one
+  // can stall its solve; a caller's time_step gets no mass scaling, so that is the caller's option to change.
+  const std::string why = cause ? cause : "phi not finite";
   std::ostringstream message;
   message << std::setprecision(3) << "the flow diverged: ";
   if (scheme_->instability())
@@ -175,7 +181,8 @@ void LevelSetFlow::throw_diverged() const {
   else if (options_.time_step > 0)
     message << "time_step " << options_.time_step << " is too large for this mesh (0 = the automatic step)";
   else
-    throw std::runtime_error("the level-set flow diverged at its automatic step (phi not finite)");
+    throw std::runtime_error("the level-set flow diverged at its automatic step (" + why + ")");
+  if (cause) message << " (" << cause << ")";
   throw std::invalid_argument(message.str());
 }
 

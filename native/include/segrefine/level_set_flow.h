@@ -118,9 +118,9 @@ class LevelSetFlow {
   // True when a vertex on the last evolved ring of a band changed phase: reinitialise before the next step.
   bool band_exhausted() const { return band_exhausted_; }
   // False when phi left the band's range or is not finite (an unstable step); throw_diverged() says why (a
-  // caller's too large time_step: std::invalid_argument).
+  // caller's too large time_step: std::invalid_argument), with `cause` when it is not that (a stalled solve).
   bool bounded() const;
-  [[noreturn]] void throw_diverged() const;
+  [[noreturn]] void throw_diverged(const char* cause = nullptr) const;
 
   const IntVector& vertex_phases() const { return vertex_phases_; }
   // Vertices currently in `phase`.
