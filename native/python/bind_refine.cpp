@@ -155,7 +155,8 @@ search_width: the half-width of the tube around each boundary between labelled s
 sqrt(area of the smaller segment); the boundary moves to the best place in its tube on either side, and stays
 inside it. fidelity: the weight of the area between the result and the input, as a fraction of 1 / half-width;
 None = the criterion's automatic value (weaker for 'constriction', where a loop must be free to travel to a neck),
-reported in report['search']['fidelity'].
+reported in report['search']['fidelity']. vanishing_depth: a segment no deeper than this fraction of sqrt(mesh
+area) (or 3 mean edge lengths, the larger) may vanish; deeper ones keep a core.
 search_width=0, fidelity=0: the paper's pure flow of Eq. 4.
 scheme: 'explicit' or 'semi_implicit'. divergence: 'weak' (P1 weak form: stable on any mesh) or
 'paper' (Eq. 10's W_div of the quadratic-fit W_grad: unstable on irregular meshes; reproduces the paper). gamma: Eq. 5 scale, 0 = automatic. balloon: nu of Section 7.1,

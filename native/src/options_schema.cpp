@@ -134,6 +134,11 @@ std::vector<OptionSchema> build_schema() {
     o.search.fidelity = std::holds_alternative<double>(v) ? std::optional<double>(std::get<double>(v)) : std::nullopt;
   };
   s.push_back(fidelity);
+  s.push_back(field(
+      "vanishing_depth", "--vanishing-depth", "D", {at_least(0)},
+      "a segment no deeper than this fraction of sqrt(mesh area) (or 3 mean edge lengths, the larger) may vanish; "
+      "deeper ones keep a core",
+      [](auto& o) -> auto& { return o.search.vanishing_depth; }));
   s.push_back(choice(
       "colour_measure", "--colour-measure", "M",
       "colour feature (hue: the paper's, chroma-weighted; lab: full CIE Lab)", colour_measure_names(),

@@ -66,6 +66,22 @@ def test_great_circle_of_a_sphere_stays_where_it_is():
     assert np.abs(z).max() < mean_edge_length(V, F), "within one ring"
 
 
+def test_a_thin_band_vanishes_only_below_the_vanishing_depth():
+    # A band 0.15 deep around a unit sphere's equator (4 mean edges, under 0.06 sqrt(4 pi) = 0.21): removing it
+    # saves a whole circle of length for less area than the fidelity asks, so by default it vanishes. With
+    # vanishing_depth=0 only segments within 3 mean edges may vanish: the band keeps a core and stays about as it was.
+    V, F = icosphere(5)
+    z = V[F].mean(axis=1)[:, 2]
+    labels = np.where(z > 0.15, 0, np.where(z < -0.15, 2, 1)).astype(np.int32)
+    default = _segrefine.refine(V, F, labels)
+    assert default["report"]["converged"]
+    assert [(e["kind"], e["label"]) for e in default["report"]["events"]] == [("vanished", 1)]
+    assert 1 not in default["face_labels"]
+    kept = _segrefine.refine(V, F, labels, vanishing_depth=0)
+    assert kept["report"]["converged"] and kept["report"]["events"] == []
+    assert np.count_nonzero(kept["face_labels"] == 1) == pytest.approx(np.count_nonzero(labels == 1), rel=0.1)
+
+
 def test_meridian_of_a_torus_stays_where_it_is():
     n_u, n_v, R, r = 120, 40, 1.0, 0.35
     u, v = np.meshgrid(2 * np.pi * np.arange(n_u) / n_u, 2 * np.pi * np.arange(n_v) / n_v, indexing="ij")

@@ -24,15 +24,16 @@ struct SearchOptions {
   // anywhere in the tube; with nothing to snap to, a boundary stays where it is (a move costs area, not length).
   // Unset: refine() takes automatic_fidelity(criterion) (refine.h).
   std::optional<double> fidelity;
+  // The size below which a segment may vanish: a tube stops kCoreRings mean edge lengths short of a segment's depth
+  // (the largest distance of its vertices from its boundary), so the segment keeps a core, unless it is no deeper
+  // than vanishing_depth times sqrt(the mesh's area) (scale-free: 6% of a unit sphere's 3.5) or
+  // kVanishingDepthRings mean edges, the larger. On the PSB subset letting those go improves CD on SDF, VSA and the
+  // displaced human inputs and leaves the unchanged human input as it is (docs/evaluation.md); 3 edges alone kept
+  // CGAL's slivers of over-segmentation.
+  double vanishing_depth = 0.06;
 };
 
 constexpr double kMinimumTubeRings = 2.0;
-// A tube stops kCoreRings mean edge lengths short of a segment's depth (the largest distance of its vertices from
-// its boundary), so the segment keeps a core, unless it is small enough to vanish: no deeper than kVanishingDepth
-// times sqrt(the mesh's area) (scale-free: 6% of a unit sphere's 3.5) or kVanishingDepthRings mean edges, the
-// larger. On the PSB subset letting those go improves CD on SDF, VSA and the displaced human inputs and leaves the
-// unchanged human input as it is (docs/evaluation.md); 3 edges alone kept CGAL's slivers of over-segmentation.
-constexpr double kVanishingDepth = 0.06;
 constexpr double kVanishingDepthRings = 3.0;
 constexpr double kCoreRings = 2.0;
 
