@@ -223,7 +223,7 @@ double curve_energy(const ZeroLevelSet& curves, const Faces& F, const Vector& g)
   return J;
 }
 
-double automatic_fidelity(Criterion criterion) { return criterion == Criterion::Constriction ? 0.02 : 0.4; }
+double automatic_fidelity(Criterion criterion) { return criterion == Criterion::Constriction ? 0.02 : 0.6; }
 
 RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_labels, const RefineOptions& options) {
   return detail::refine(V, F, face_labels, options, {});

@@ -93,7 +93,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   switches.flow.evolve_interfaces_once = in.ConsumeBool();
   static const double widths[] = {0.3, 0.3, 0, 0.1, 1, -1};
   options.search.width = pick(in, widths);
-  static const double fidelities[] = {-1, 0, 0.02, 0.4, 2};  // -1: unset (automatic)
+  static const double fidelities[] = {-1, 0, 0.02, 0.6, 2};  // -1: unset (automatic)
   const double fidelity = pick(in, fidelities);
   if (fidelity >= 0) options.search.fidelity = fidelity;
   options.single_level_set = in.ConsumeIntegralInRange(0, 3) == 0;

@@ -41,7 +41,7 @@ struct RefineOptions {
 };
 
 // The refinement energy's fidelity when the caller sets none. An indicator with contrast (concavity, colour,
-// custom) has creases to find: a boundary leaves its place only for one clearly better (g below 0.6 of its own),
+// custom) has creases to find: a boundary leaves its place only for one clearly better (g below 0.4 of its own),
 // which keeps good boundaries where they are. g = 1 (constriction) has no crease, only length: a loop must be free
 // to travel to a neck, so the fidelity there only keeps a boundary from sliding for a gain below 2%.
 double automatic_fidelity(Criterion criterion);
