@@ -3,8 +3,8 @@
 the warnings the operator reports.
 
 A summary is a plain dict (it is stored as JSON on the output curve object): segments before and after, the
-segments that vanished, split or merged named by the user's labels, the boundary length before and after (world
-space), how the run ended and what to do about it, the wall time and which mesh was refined.
+segments that vanished, split or merged named by the user's labels, the depth up to which a segment may vanish
+and the boundary length before and after (world space), how the run ended and what to do about it, the wall time and which mesh was refined.
 """
 
 TOPOLOGY_EVENTS = ("vanished", "split", "merged")
@@ -47,6 +47,7 @@ def summarise(report, labels_before, labels_after, names=None, mesh="", keep_seg
         "converged": converged, "steps": int(report.get("steps", 0)), "ended": ended, "advice": advice,
         "seconds": float(report.get("wall_seconds", 0.0)), "mesh": mesh,
         "loose_vertices": int(report.get("loose_vertices", 0)), "keep_segments": bool(keep_segments),
+        "vanishing_depth": float(report.get("search", {}).get("vanishing_depth", 0.0)),
     }
     for kind in TOPOLOGY_EVENTS:
         summary[kind] = named(e["label"] for e in report.get("events", ()) if e.get("kind") == kind)
@@ -59,8 +60,9 @@ def _warnings(summary):
     if summary["advice"]:
         warnings.append("%s: %s" % (summary["ended"], summary["advice"]))
     if summary["vanished"] and not summary["keep_segments"]:
-        warnings.append("segment%s %s vanished (turn on Keep Segments to keep every segment)"
-                        % ("s" if len(summary["vanished"]) > 1 else "", ", ".join(summary["vanished"])))
+        size = "a segment at most %.3g deep may; " % summary["vanishing_depth"] if summary["vanishing_depth"] else ""
+        warnings.append("segment%s %s vanished (%sturn on Keep Segments to keep every segment)"
+                        % ("s" if len(summary["vanished"]) > 1 else "", ", ".join(summary["vanished"]), size))
     if summary["loose_vertices"]:
         warnings.append("%d loose vertices were left out (they get no label)" % summary["loose_vertices"])
     return warnings

@@ -122,6 +122,7 @@ std::vector<Tube> build_tubes(const Vertices& V, const Faces& F, const MeshTopol
   // core the search and the flow cannot take: only small segments may vanish.
   const std::map<int, double> depth = segment_depths(V, F, t, face_labels);
   const double vanishing = std::max(options.vanishing_depth * std::sqrt(area.mesh), kVanishingDepthRings * h);
+  result.vanishing_depth = vanishing;
   auto reach_into = [&](int label, double width) {
     const auto it = depth.find(label);
     const double d = it == depth.end() ? 0.0 : it->second;

@@ -87,6 +87,7 @@ SearchResult search_stage(const Vertices& V, const Faces& F, const MeshTopology&
   }
   report.search_tubes = search.tubes;
   report.search_sweeps = search.sweeps;
+  report.vanishing_depth = search.vanishing_depth;
   for (int f = 0; f < t.num_faces; ++f) report.search_faces_changed += search.face_labels(f) != face_labels(f);
   report.seconds_search = seconds_since(start);
   return search;

@@ -30,7 +30,10 @@ def test_results_name_the_vanished_segment(addon, painted, capfd):
     # World-space lengths: the initial boundary zigzags along edges, the refined one is shorter.
     assert 0 < summary["length_after"] < summary["length_before"]
     assert summary["seconds"] > 0 and summary["mesh"] == "evaluated mesh (no modifiers)"
-    assert summary["warnings"] == ["segment Button vanished (turn on Keep Segments to keep every segment)"]
+    # The size rule in world units: 3 mean edges of this coarse sphere, more than 6% of sqrt(its area).
+    assert summary["vanishing_depth"] > 0.06 * np.sqrt(4 * np.pi)
+    assert summary["warnings"] == ["segment Button vanished (a segment at most %.3g deep may; turn on Keep Segments to "
+                                   "keep every segment)" % summary["vanishing_depth"]]
     rows = [text for text, _ in addon.results.rows(summary)]
     assert rows[:3] == ["Segments: 3 \u2192 2", "Vanished: Button", "Flow \u203a Keep All keeps every segment"]
     assert rows[4].startswith("Converged in") and rows[4].endswith(" s")

@@ -97,6 +97,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const double fidelity = pick(in, fidelities);
   if (fidelity >= 0) options.search.fidelity = fidelity;
   options.single_level_set = in.ConsumeIntegralInRange(0, 3) == 0;
+  static const double vanishing_depths[] = {0.06, 0.06, 0, 0.5, 1e9, -1};
+  options.search.vanishing_depth = pick(in, vanishing_depths);
 
   RefineResult result;
   try {

@@ -77,6 +77,8 @@ def test_a_thin_band_vanishes_only_below_the_vanishing_depth():
     assert default["report"]["converged"]
     assert [(e["kind"], e["label"]) for e in default["report"]["events"]] == [("vanished", 1)]
     assert 1 not in default["face_labels"]
+    area = 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]), axis=1).sum()
+    assert default["report"]["search"]["vanishing_depth"] == pytest.approx(0.06 * np.sqrt(area), rel=1e-9)
     kept = _segrefine.refine(V, F, labels, vanishing_depth=0)
     assert kept["report"]["converged"] and kept["report"]["events"] == []
     assert np.count_nonzero(kept["face_labels"] == 1) == pytest.approx(np.count_nonzero(labels == 1), rel=0.1)

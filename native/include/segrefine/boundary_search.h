@@ -43,6 +43,7 @@ struct SearchResult {
   Vector fidelity_rate;             // #V lambda of the tube the vertex lies in (the largest), 0 outside
   int tubes = 0;                    // labelled boundaries searched
   int sweeps = 0;                   // passes over the boundaries until no face changed (at most kMaxSweeps)
+  double vanishing_depth = 0;       // the depth (mesh units) a segment may have and still vanish
 };
 
 constexpr int kMaxSearchSweeps = 3;

@@ -84,6 +84,7 @@ struct RefineReport {
   double curve_length = 0;
   int search_tubes = 0, search_faces_changed = 0, search_sweeps = 0;  // SearchResult's counts
   double fidelity = 0;                         // the fidelity used (the caller's, or automatic_fidelity)
+  double vanishing_depth = 0;                  // SearchResult's: segments no deeper may vanish (mesh units)
   double energy_before = 0, energy_after = 0;  // J of Eq. 2 over all curves (before: the input's boundaries)
   std::vector<double> energy_history;          // J after each reinitialisation period
   std::vector<int> fit_kind_counts;            // vertices per FitKind
