@@ -98,9 +98,13 @@ int run_refine(int argc, char** argv) {
             << ", " << r.curve_count << " curves, energy " << r.energy_before << " -> " << r.energy_after << ", "
             << r.seconds_precompute + r.seconds_flow + r.seconds_output << " s\n";
   // What changed beyond the boundaries' shape, where a user reading the terminal sees it.
-  for (const auto& e : r.events)
-    std::cerr << "segrefine: segment " << e.label << " " << e.kind
-              << (e.kind == "split" ? " into " + std::to_string(e.components_after) + " parts" : std::string()) << "\n";
+  for (const auto& e : r.events) {
+    std::cerr << "segrefine: segment " << e.label << " " << e.kind;
+    if (e.kind == "split") std::cerr << " into " << e.components_after << " parts";
+    if (e.kind == "vanished" && r.vanishing_depth > 0)
+      std::cerr << " (a segment at most " << r.vanishing_depth << " deep may; --keep-segments keeps every segment)";
+    std::cerr << "\n";
+  }
   if (!r.converged)
     std::cerr << "segrefine: warning: stopped at the step cap (" << r.max_steps
               << " steps) before the boundaries settled; the result depends on where it stopped (raise --max-steps "

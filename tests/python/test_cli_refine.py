@@ -4,6 +4,7 @@ import json
 import numpy as np
 import pytest
 
+from meshes import icosphere
 from test_cli import dumbbell, run, write_off, write_seg
 
 
@@ -94,3 +95,15 @@ def test_labels_and_region_are_exclusive_and_region_ids_checked(problem):
     assert result.returncode == 2 and f"'{len(F)}' is not a face id" in result.stderr
     result = run("refine", d / "m.off", "--labels", d / "in.seg", "--region", d / "region.txt")
     assert result.returncode == 2 and "exactly one of --labels and --region" in result.stderr
+
+
+def test_stderr_names_a_vanished_segment_and_the_size_rule(tmp_path):
+    V, F = icosphere(5)
+    z = V[F].mean(axis=1)[:, 2]
+    write_off(tmp_path / "m.off", V, F)
+    write_seg(tmp_path / "in.seg", np.where(z > 0.15, 0, np.where(z < -0.15, 2, 1)))  # a thin band that vanishes
+    result = run("refine", tmp_path / "m.off", "--labels", tmp_path / "in.seg", "--report", tmp_path / "r.json")
+    assert result.returncode == 0, result.stderr
+    depth = json.loads((tmp_path / "r.json").read_text())["search"]["vanishing_depth"]
+    assert result.stderr == ("segrefine: segment 1 vanished (a segment at most %.6g deep may; --keep-segments keeps "
+                             "every segment)\n" % depth)
