@@ -18,7 +18,7 @@ from . import native
 
 # The refine options the panel, its command line and refine_mesh offer, in the panel's order.
 PANEL_OPTIONS = ("criterion", "scheme", "band_rings", "reinit_interval", "max_steps", "gamma", "balloon",
-                 "keep_segments")
+                 "keep_segments", "vanishing_depth")
 # The custom criterion needs a per-vertex indicator, which no setting of the add-on provides.
 NOT_OFFERED = {"criterion": ("custom",)}
 SCHEMA_FILE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "options_schema.json")

@@ -129,6 +129,9 @@ class SegrefineSettings(bpy.types.PropertyGroup):
     balloon: option_property("balloon", "Balloon", "Balloon force nu: positive grows the segments, negative shrinks "
                              "them (Figs. 7-8)", soft_min=-1.0, soft_max=1.0)
     keep_segments: option_property("keep_segments", "Keep Segments", "Never let a segment vanish")
+    vanishing_depth: option_property("vanishing_depth", "Min Depth", "A segment no deeper than this fraction of "
+                                     "the square root of the surface area (or 3 edges, the larger) may vanish; deeper "
+                                     "ones keep a core", soft_max=0.3, precision=3, step=1)
     curve_thickness: FloatProperty(name="Thickness", description="Bevel radius of the output curves, in percent "
                                    "of the object's bounding-box diagonal (the same look at any scale or resolution)",
                                    default=0.4, min=0.0, soft_max=2.0, subtype='PERCENTAGE', **STATIC)

@@ -172,7 +172,11 @@ class SEGREFINE_PT_flow(SegrefineSubPanel, bpy.types.Panel):
         properties.draw_automatic(layout, settings, "max_steps")
         properties.draw_automatic(layout, settings, "gamma")
         layout.prop(settings, "balloon")
-        layout.column(heading="Segments").prop(settings, "keep_segments", text="Keep All")
+        segments = layout.column(heading="Segments")
+        segments.prop(settings, "keep_segments", text="Keep All")
+        vanishing = layout.row()
+        vanishing.active = not settings.keep_segments
+        vanishing.prop(settings, "vanishing_depth")
         if native.is_available():
             layout.label(text=native.describe())
 
