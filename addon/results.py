@@ -4,7 +4,8 @@ the warnings the operator reports.
 
 A summary is a plain dict (it is stored as JSON on the output curve object): segments before and after, the
 segments that vanished, split or merged named by the user's labels, the depth up to which a segment may vanish
-and the boundary length before and after (world space), how the run ended and what to do about it, the wall time and which mesh was refined.
+and the boundary length before and after (world space), how the run ended and what to do about it, the wall time
+and which mesh was refined.
 """
 
 TOPOLOGY_EVENTS = ("vanished", "split", "merged")

@@ -27,9 +27,9 @@ struct SearchOptions {
   // The size below which a segment may vanish: a tube stops kCoreRings mean edge lengths short of a segment's depth
   // (the largest distance of its vertices from its boundary), so the segment keeps a core, unless it is no deeper
   // than vanishing_depth times sqrt(the mesh's area) (scale-free: 6% of a unit sphere's 3.5) or
-  // kVanishingDepthRings mean edges, the larger. On the PSB subset letting those go improves CD on SDF, VSA and the
-  // displaced human inputs and leaves the unchanged human input as it is (docs/evaluation.md); 3 edges alone kept
-  // CGAL's slivers of over-segmentation.
+  // kVanishingDepthRings mean edges, the larger. On the PSB subset, against 3 edges alone (vanishing_depth 0, which
+  // keeps CGAL's slivers of over-segmentation), it improves CD on the SDF, VSA, other-side displaced and unchanged
+  // human inputs and leaves the displaced one as it is (docs/evaluation.md).
   double vanishing_depth = 0.06;
 };
 
