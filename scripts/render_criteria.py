@@ -6,9 +6,9 @@
 
 criteria_colour.png (Section 7.1, criterion 'colour', vertex colours, the hue measure), two panels:
   left   a sphere painted in two colours with a wavy boundary; the initial region is a small cap at the north pole,
-         the rest of the sphere unlabelled; the balloon (nu = +10) grows the cap until the colour edge holds it;
+         the rest of the sphere unlabelled; the balloon (nu = +5) grows the cap until the colour edge holds it;
   right  three grey blobs on a yellow sphere; one initial region (the sphere above latitude -6 degrees, all three
-         blobs inside), the rest unlabelled; the balloon (nu = -10) shrinks it and the single curve splits into three, one
+         blobs inside), the rest unlabelled; the balloon (nu = -5) shrinks it and the single curve splits into three, one
          around each blob (the paper's Fig. 7).
 criteria_constriction.png (Section 7.2, criterion 'constriction', g = 1): a closed vase with two necks (radius 0.45
   at z = -0.6, 0.6 at z = 0.6); two initial curves (three bands of labels) off the necks; each settles at its own
@@ -152,7 +152,7 @@ def render_colour(refine, out_dir, work_dir):
         return np.where(north[:, None], yellow, teal)
 
     objects_a, line_a, curves_a = colour_case(
-        refine, "wavy", two_colours, lambda c: c[:, 2] > 0.85, balloon=10.0, offset=(0, 0, 0), max_steps=4000)
+        refine, "wavy", two_colours, lambda c: c[:, 2] > 0.85, balloon=5.0, offset=(0, 0, 0), max_steps=4000)
     # Distance of the final curve to the colour boundary, in latitude (radians ~ distance on the unit sphere).
     points = np.concatenate([c["points"] for c in curves_a])
     distance = np.abs(np.arcsin(np.clip(points[:, 2], -1, 1)) - np.arcsin(wave(np.arctan2(points[:, 1],
@@ -172,13 +172,13 @@ def render_colour(refine, out_dir, work_dir):
         return np.where(inside[:, None], grey, sand)
 
     objects_b, line_b, _ = colour_case(
-        refine, "blobs", blobs, lambda c: c[:, 2] > -0.1, balloon=-10.0, offset=(0, 0, 0), max_steps=3000)
+        refine, "blobs", blobs, lambda c: c[:, 2] > -0.1, balloon=-5.0, offset=(0, 0, 0), max_steps=3000)
     print("criteria: " + line_a, flush=True)
     print("criteria: " + line_b, flush=True)
 
     demo.setup_render(resolution=(800, 800), colour_type='VERTEX')
     camera_a = demo.aim_camera((0, 0, 0), (0.35, -1.0, 0.75), 5.2)
-    caption_a = demo.caption("wavy edge: cap grown (balloon +10)", (0.1, 0.1, 0.1), camera_a, size=0.06)
+    caption_a = demo.caption("wavy edge: cap grown (balloon +5)", (0.1, 0.1, 0.1), camera_a, size=0.06)
     set_caption_colour(caption_a)
     left = os.path.join(work_dir, "colour_wavy.png")
     render_panel(left, objects_a + [caption_a])
@@ -187,7 +187,7 @@ def render_colour(refine, out_dir, work_dir):
     elevation, azimuth = np.radians(58.0), np.radians(60.0)
     camera_b = demo.aim_camera((0, 0, 0), (np.cos(elevation) * np.cos(azimuth), np.cos(elevation) * np.sin(azimuth),
                                            np.sin(elevation)), 5.2)
-    caption_b = demo.caption("3 blobs from 1 curve (balloon -10)", (0.1, 0.1, 0.1), camera_b, size=0.06)
+    caption_b = demo.caption("3 blobs from 1 curve (balloon -5)", (0.1, 0.1, 0.1), camera_b, size=0.06)
     set_caption_colour(caption_b)
     right = os.path.join(work_dir, "colour_blobs.png")
     render_panel(right, objects_b + [caption_b])

@@ -159,8 +159,8 @@ reported in report['search']['fidelity']. vanishing_depth: a segment no deeper t
 area) (or 3 mean edge lengths, the larger) may vanish; deeper ones keep a core.
 search_width=0, fidelity=0: the paper's pure flow of Eq. 4.
 scheme: 'explicit' or 'semi_implicit'. divergence: 'weak' (P1 weak form: stable on any mesh) or
-'paper' (Eq. 10's W_div of the quadratic-fit W_grad: unstable on irregular meshes; reproduces the paper). gamma: Eq. 5 scale, 0 = automatic. balloon: nu of Section 7.1,
-> 0 grows labelled segments. max_steps: the step cap, -1 = automatic (report['max_steps']: a safety net, runs end stationary before it),
+'paper' (Eq. 10's W_div of the quadratic-fit W_grad: unstable on irregular meshes; reproduces the paper). gamma: Eq. 5 scale, 0 = automatic. balloon: nu, the speed times g at which
+labelled segments grow into the unlabelled region (< 0: shrink). max_steps: the step cap, -1 = automatic (report['max_steps']: a safety net, runs end stationary before it),
 0 = no flow (the labels through level sets and back). time_step: 0 = automatic; explicit_stability: the automatic explicit step as a
 fraction of its stability bound, in (0, 1]. single_level_set: the paper's one-U mode (two-colourable
 segmentations only). progress(fraction, curves) is called every reinitialisation period; returning False cancels

@@ -199,10 +199,11 @@ void LevelSetFlow::index_bands() {
   share_interfaces();
 }
 
-// The balloon nu g (Section 7.1) and the fidelity lambda g, which pushes each front back toward the input's
-// boundary (grows the phase where the input had it, shrinks it elsewhere).
+// The balloon nu g and the fidelity lambda g, which pushes each front back toward the input's boundary (grows the
+// phase where the input had it, shrinks it elsewhere). Each grows one side and shrinks the other at its rate, so the
+// projection moves the front at that rate: nu g between a grown and a shrunk phase, as in Eq. 4 with one U.
 double LevelSetFlow::area_speed(int phase, int v) const {
-  double r = balloon_phase_[phase] ? options_.balloon * g_(v) : 0.0;
+  double r = (balloon_phase_[phase] ? 1.0 : -1.0) * options_.balloon * g_(v);
   if (constraints_.fidelity.size() != 0) {
     const double f = constraints_.fidelity(v) * g_(v);
     r += constraints_.reference_phases(v) == phase ? f : -f;

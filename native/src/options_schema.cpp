@@ -97,7 +97,7 @@ std::vector<OptionSchema> build_schema() {
   s.push_back(gamma);
   s.push_back(field(
       "balloon", "--balloon", "NU", {},
-      "balloon force nu of Section 7.1: > 0 grows labelled segments, < 0 shrinks them",
+      "balloon force nu: labelled segments grow into the unlabelled region at speed nu g (< 0: shrink)",
       [](auto& o) -> auto& { return o.flow.balloon; }));
   s.push_back(field(
       "time_step", "--time-step", "DT", {at_least(0), {}, automatic_zero},

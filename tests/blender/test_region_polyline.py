@@ -125,7 +125,7 @@ def test_refine_colour_from_curve_region_through_operator(addon, scene):
     settings.criterion = 'COLOUR'
     settings.colour_source = 'ATTRIBUTE'
     settings.colour_attribute = "paint"
-    settings.balloon = 10.0
+    settings.balloon = 5.0
     settings.max_steps = 3000
     bpy.context.view_layer.objects.active = sphere
     ring_points = np.array([tuple(p.co) for p in bpy.data.objects["Ring"].data.splines[0].points])

@@ -84,7 +84,7 @@ def test_image_texture_gives_the_curves_of_equivalent_corner_colours(addon, scen
     V, F = arrays.V, arrays.F
     centres = V[F].mean(axis=1)
     cap = np.where(centres[:, 2] > 0.85, 0, -1).astype(np.int32)  # the same initial region for both runs
-    options = dict(criterion="colour", balloon=10.0, max_steps=3000)
+    options = dict(criterion="colour", balloon=5.0, max_steps=3000)
     first = refine(V, F, cap, corner_colours=np.ascontiguousarray(from_image), **options)
     second = refine(V, F, cap, corner_colours=np.ascontiguousarray(analytic), **options)
 

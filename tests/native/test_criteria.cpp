@@ -53,7 +53,7 @@ TEST(Criteria, ColourBoundaryOnSphereBothMeasures) {
     options.criterion = Criterion::Colour;
     options.vertex_colours = colours;
     options.colour.measure = measure;
-    options.flow.balloon = 10.0;  // against the unlabelled phase the front moves at nu / 2: beats the cap's curvature
+    options.flow.balloon = 5.0;  // the front moves at nu g against the unlabelled phase: beats the cap's curvature
     options.flow.max_steps = 4000;
     const RefineResult r = refine(m.V, m.F, region, options);
     // Distance along the sphere to the boundary, approximated by the latitude difference (small near it).
@@ -83,7 +83,7 @@ TEST(Criteria, OneCurveFindsSeveralColourBlobs) {
   RefineOptions options;
   options.criterion = Criterion::Colour;
   options.vertex_colours = colours;
-  options.flow.balloon = -10.0;
+  options.flow.balloon = -5.0;
   options.flow.max_steps = 3000;
   const RefineResult r = refine(m.V, m.F, region, options);
   ASSERT_EQ(r.curves.curves.size(), 3u);
@@ -120,7 +120,7 @@ TEST(Criteria, ColourOnKleinBottle) {
   RefineOptions options;
   options.criterion = Criterion::Colour;
   options.vertex_colours = colours;
-  options.flow.balloon = 10.0;  // segment 0 grows until the colour edge holds it
+  options.flow.balloon = 5.0;  // segment 0 grows until the colour edge holds it
   options.flow.max_steps = 2000;
   const RefineResult r = refine(m.V, m.F, labels, options);
   // Distance to the planes at angle +-1 around z, measured in the xy plane.

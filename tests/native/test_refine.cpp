@@ -108,6 +108,38 @@ TEST(Refine, CircleShrinksAsCurveShorteningPredicts) {
   }
 }
 
+// The balloon moves a front between a segment and the unlabelled region at nu g (Eq. 4 with one U): under g = 1
+// a disc's radius follows dr/dt = nu - 1 / r, growing for nu = 4 and shrinking faster than by its curvature alone
+// for nu = -2.
+TEST(Refine, BalloonMovesTheFrontAtNuG) {
+  const int n = 80;
+  const auto m = square_grid(n, 1.0);
+  const double r0 = 0.5, h = 2.0 / n;
+  const IntVector labels = label_faces(m, [&](const Vec3& c) { return c.head<2>().norm() < r0 ? 0 : -1; });
+  for (Scheme scheme : {Scheme::Explicit, Scheme::SemiImplicit})
+    for (double nu : {4.0, -2.0}) {
+      RefineOptions options;
+      options.criterion = Criterion::Constriction;
+      options.flow.scheme = scheme;
+      options.flow.balloon = nu;
+      options.flow.convergence_tolerance = 0;
+      options.search = {0, 0};
+      options.flow.max_steps = 0;
+      const double initial =
+          distances(refine(m.V, m.F, labels, options).curves, [](const Vec3& p) { return p.head<2>().norm(); }).mean;
+      const double dt = scheme == Scheme::Explicit ? 0.1 * h * h : h * h, T = 0.06;
+      options.flow.time_step = dt;
+      options.flow.max_steps = static_cast<int>(std::lround(T / dt));
+      const RefineResult end = refine(m.V, m.F, labels, options);
+      double predicted = initial;
+      for (int k = 0; k < 1000; ++k) predicted += T / 1000 * (nu - 1 / predicted);
+      const Stats radius = distances(end.curves, [](const Vec3& p) { return p.head<2>().norm(); });
+      EXPECT_NEAR(radius.mean, predicted, 0.25 * h)
+          << (scheme == Scheme::Explicit ? "explicit" : "semi-implicit") << ", nu " << nu;
+      ASSERT_EQ(end.curves.curves.size(), 1u);
+    }
+}
+
 // A loop on a tube with a neck settles at the narrowest circumference (g = 1).
 TEST(Refine, LoopSettlesAtTheNeck) {
   const auto m = neck_tube();

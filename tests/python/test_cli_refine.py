@@ -51,7 +51,7 @@ def test_colour_criterion_from_a_region(problem):
     upper = np.flatnonzero(V[F].mean(axis=1)[:, 2] > 4.5)
     (d / "region.txt").write_text(" ".join(map(str, upper)))
     result = run("refine", d / "m.off", "--region", d / "region.txt", "--criterion", "colour", "--colours",
-                 d / "c.txt", "--balloon", "10", "--out-labels", d / "out.seg", "--max-steps", "4000")
+                 d / "c.txt", "--balloon", "5", "--out-labels", d / "out.seg", "--max-steps", "4000")
     assert result.returncode == 0, result.stderr
     labels = np.loadtxt(d / "out.seg", dtype=int)
     centroids = V[F].mean(axis=1)[:, 2]

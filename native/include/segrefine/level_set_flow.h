@@ -54,7 +54,8 @@ struct FlowOptions {
   double time_step = 0;
   double explicit_stability = 0.9;
   double semi_implicit_scale = 10.0;
-  // Balloon force nu of Section 7.1, weighted by g: nu > 0 grows every balloon phase (shrinks it for nu < 0).
+  // Balloon force nu, weighted by g: a front between a balloon phase and another moves at nu g, growing the balloon
+  // phase for nu > 0 (shrinking it for nu < 0).
   double balloon = 0;
   // No phase gives up its last vertex: segments shrink to a vertex but never vanish.
   bool keep_segments = false;
@@ -98,7 +99,8 @@ class LevelSetFlow {
   //   ops            operators of (V, F)
   //   g              #V indicator in [0, 1] (Definition 3.5)
   //   vertex_phases  #V initial phase of every vertex, 0 .. num_phases-1
-  //   balloon_phase  num_phases flags: phases the balloon force acts on (empty = all)
+  //   balloon_phase  num_phases flags: 1 = the balloon grows the phase, 0 = it shrinks it (the unlabelled region), so
+  //                  a front between the two moves at nu g and one between two grown phases feels none (empty = all 1)
   //   constraints    the tube and the fidelity term (none by default: the paper's flow)
   //   switches       how the work is done (tests and benchmarks)
   LevelSetFlow(const Vertices& V, const Faces& F, const DifferentialOperators& ops, const Vector& g,
