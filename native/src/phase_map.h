@@ -18,7 +18,8 @@ struct PhaseMap {
   std::vector<int> label_of_phase;  // single_level_set: {0, 1}, the colours
   std::map<int, int> phase_of_label;
   int num_phases() const { return static_cast<int>(label_of_phase.size()); }
-  // The phases the balloon acts on: every labelled segment (it grows them into unlabelled space), or colour 0.
+  // The phases the balloon grows (1): every labelled segment, or colour 0 of the single level set; it shrinks the
+  // others (0): the unlabelled region, or colour 1.
   std::vector<char> balloon_phases() const;
   // The phase of the unlabelled faces, -1 when there is none (or in single level set mode).
   int unlabelled_phase() const;

@@ -54,8 +54,8 @@ struct FlowOptions {
   double time_step = 0;
   double explicit_stability = 0.9;
   double semi_implicit_scale = 10.0;
-  // Balloon force nu, weighted by g: a front between a balloon phase and another moves at nu g, growing the balloon
-  // phase for nu > 0 (shrinking it for nu < 0).
+  // Balloon force nu, weighted by g: a front between a phase it grows and one it shrinks (LevelSetFlow's
+  // balloon_phase) moves at nu g, toward the shrunk one for nu > 0.
   double balloon = 0;
   // No phase gives up its last vertex: segments shrink to a vertex but never vanish.
   bool keep_segments = false;
