@@ -191,6 +191,14 @@ MeshFileCounts check_off(const std::string& path, std::string_view text) {
   std::vector<std::string_view> t;
   if (!lines.next(t)) fail(path, "no OFF header");
   OffHeader header = parse_off_keyword(path, lines.number(), t[0]);
+  // CGAL's reader ends the keyword at its first other character and drops that character: a '#' right after it
+  // does not start a comment there, and the comment's values become the header's counts.
+  const char* after_keyword = t[0].data() + t[0].size();
+  if (after_keyword < text.data() + text.size() && *after_keyword == '#')
+    fail_at(path, lines.number(),
+            header.keyword +
+                " is followed by '#' with no space: CGAL's OFF reader would read the comment as the "
+                "header's counts; put a space before the '#'");
   read_off_counts(path, lines, std::vector<std::string_view>(t.begin() + 1, t.end()), header);
   check_off_vertices(path, lines, header);
   const MeshFileCounts counted = check_off_faces(path, lines, header);

@@ -65,8 +65,10 @@ MESH_READERS = {
     # Inputs that once crashed the readers, kept as regression seeds: an integer PLY x (a null dereference in
     # CGAL's PLY_element::assign), STOFF without colours (CGAL reads texture coordinates at an uninitialised
     # offset), an empty PLY element without properties (a division by zero in the size check), an OFF counts line
-    # without the edge count (CGAL takes it from the next line and reads COFF colours past the line's values).
+    # without the edge count (CGAL takes it from the next line and reads COFF colours past the line's values), a
+    # '#' glued to the keyword (CGAL drops it and reads the comment as the counts: a corner count of -2).
     "coff_two_counts": b"0" + b"COFF 1 0\n0 0 0 7 1 2\n",
+    "off_glued_comment": b"0" + b"OFF# 0 1 0  -2 3Y\n0 0 0\n",
     "ply_empty_element": b"2" + ply_ascii(TETRA_V, TETRA_F).replace(b"element vertex", b"element empty 0\nelement vertex"),
     "ply_integer_x": b"2" + ply_ascii(TETRA_V, TETRA_F).replace(b"property float x", b"property uint8 x"),
     "stoff_without_colours": b"0" + b"STOFF\n3 1 0\n0 0 0 0 0\n1 0 0 1 0\n0 1 0 0 1\n3 0 1 2\n",

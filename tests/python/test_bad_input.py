@@ -66,6 +66,8 @@ BAD_FILES = [
     # OFF
     ("words.off", "this is not a mesh\n", "not an OFF file: it starts with 'this'"),
     ("binary.off", "OFF BINARY\n" + "\0" * 16, "binary OFF is not supported"),
+    ("glued_comment.off", "OFF# 0 1 0 -2 3\n0 0 0\n",  # CGAL would take 0 1 0 for the counts
+     ":1: 'OFF' is followed by '#' with no space"),
     ("no_counts.off", "OFF\n3\n", "the OFF counts line must hold 'vertices faces [edges]'"),
     ("negative_count.off", "OFF\n-3 1 0\n", "OFF count '-3' is not a non-negative integer"),
     ("huge_vertex_count.off", "OFF\n3000000000 1 0\n0 0 0\n",
