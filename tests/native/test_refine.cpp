@@ -75,36 +75,51 @@ test_meshes::Mesh square_grid(int n, double half) {
   return m;
 }
 
+// The mean distance of a run's curves from the z axis.
+double disc_radius(const RefineResult& r) {
+  return distances(r.curves, [](const Vec3& p) { return p.head<2>().norm(); }).mean;
+}
+
+// The paper's pure flow under g = 1 (constriction, no tube, no fidelity) run for flow time T at a fixed step (0.1 h^2
+// explicit, h^2 semi-implicit, h the grid spacing): the mean radius about the origin of the curve as initialised
+// (measured there, not from the face labels) and the run.
+struct DiscFlow {
+  double initial_radius;
+  RefineResult end;
+};
+DiscFlow disc_flow(const test_meshes::Mesh& m, const IntVector& labels, Scheme scheme, double balloon, double h,
+                   double T) {
+  RefineOptions options;
+  options.criterion = Criterion::Constriction;
+  options.flow.scheme = scheme;
+  options.flow.balloon = balloon;
+  options.flow.convergence_tolerance = 0;  // a moving circle never stops: run a fixed time
+  options.search = {0, 0};
+  options.flow.max_steps = 0;
+  const double initial = disc_radius(refine(m.V, m.F, labels, options));
+  const double dt = scheme == Scheme::Explicit ? 0.1 * h * h : h * h;
+  options.flow.time_step = dt;
+  options.flow.max_steps = static_cast<int>(std::lround(T / dt));
+  return {initial, refine(m.V, m.F, labels, options)};
+}
+
 }  // namespace
 
 // Curve-shortening flow of a circle on a plane: r(t)^2 = r0^2 - 2t.
 TEST(Refine, CircleShrinksAsCurveShorteningPredicts) {
   const int n = 80;
   const auto m = square_grid(n, 1.0);  // h = 0.025
-  const double r0 = 0.5, h = 2.0 / n;
+  const double r0 = 0.5, h = 2.0 / n, T = 0.06;
   const IntVector labels = label_faces(m, [&](const Vec3& c) { return c.head<2>().norm() < r0 ? 1 : 0; });
   for (Scheme scheme : {Scheme::Explicit, Scheme::SemiImplicit}) {
-    RefineOptions options;
-    options.criterion = Criterion::Constriction;
-    options.flow.scheme = scheme;
-    options.flow.convergence_tolerance = 0;  // a shrinking circle never stops: run a fixed time
-    options.search = {0, 0};                 // the paper's pure flow: no tube, no fidelity
-    // Start from the curve as it is after initialisation: measure r0 there, not from the face labels.
-    options.flow.max_steps = 0;
-    const RefineResult start = refine(m.V, m.F, labels, options);
-    const Stats initial = distances(start.curves, [](const Vec3& p) { return p.head<2>().norm(); });
-    const double dt = scheme == Scheme::Explicit ? 0.1 * h * h : h * h;
-    const double T = 0.06;
-    options.flow.time_step = dt;
-    options.flow.max_steps = static_cast<int>(std::lround(T / dt));
-    const RefineResult end = refine(m.V, m.F, labels, options);
-    const Stats final_radius = distances(end.curves, [](const Vec3& p) { return p.head<2>().norm(); });
-    const double predicted = std::sqrt(initial.mean * initial.mean - 2 * T);
+    const DiscFlow run = disc_flow(m, labels, scheme, 0.0, h, T);
+    const double predicted = std::sqrt(run.initial_radius * run.initial_radius - 2 * T);
     // Tolerance: a quarter of an edge on the radius (the grid's diagonals make the flow slightly anisotropic).
-    EXPECT_NEAR(final_radius.mean, predicted, 0.25 * h) << (scheme == Scheme::Explicit ? "explicit" : "semi-implicit");
-    EXPECT_EQ(end.curves.curves.size(), 1u);
-    EXPECT_TRUE(end.curves.curves[0].closed);
-    expect_points_on_faces(m.V, m.F, end.curves);
+    EXPECT_NEAR(disc_radius(run.end), predicted, 0.25 * h)
+        << (scheme == Scheme::Explicit ? "explicit" : "semi-implicit");
+    EXPECT_EQ(run.end.curves.curves.size(), 1u);
+    EXPECT_TRUE(run.end.curves.curves[0].closed);
+    expect_points_on_faces(m.V, m.F, run.end.curves);
   }
 }
 
@@ -114,29 +129,16 @@ TEST(Refine, CircleShrinksAsCurveShorteningPredicts) {
 TEST(Refine, BalloonMovesTheFrontAtNuG) {
   const int n = 80;
   const auto m = square_grid(n, 1.0);
-  const double r0 = 0.5, h = 2.0 / n;
+  const double r0 = 0.5, h = 2.0 / n, T = 0.06;
   const IntVector labels = label_faces(m, [&](const Vec3& c) { return c.head<2>().norm() < r0 ? 0 : -1; });
   for (Scheme scheme : {Scheme::Explicit, Scheme::SemiImplicit})
     for (double nu : {4.0, -2.0}) {
-      RefineOptions options;
-      options.criterion = Criterion::Constriction;
-      options.flow.scheme = scheme;
-      options.flow.balloon = nu;
-      options.flow.convergence_tolerance = 0;
-      options.search = {0, 0};
-      options.flow.max_steps = 0;
-      const double initial =
-          distances(refine(m.V, m.F, labels, options).curves, [](const Vec3& p) { return p.head<2>().norm(); }).mean;
-      const double dt = scheme == Scheme::Explicit ? 0.1 * h * h : h * h, T = 0.06;
-      options.flow.time_step = dt;
-      options.flow.max_steps = static_cast<int>(std::lround(T / dt));
-      const RefineResult end = refine(m.V, m.F, labels, options);
-      double predicted = initial;
+      const DiscFlow run = disc_flow(m, labels, scheme, nu, h, T);
+      double predicted = run.initial_radius;
       for (int k = 0; k < 1000; ++k) predicted += T / 1000 * (nu - 1 / predicted);
-      const Stats radius = distances(end.curves, [](const Vec3& p) { return p.head<2>().norm(); });
-      EXPECT_NEAR(radius.mean, predicted, 0.25 * h)
+      EXPECT_NEAR(disc_radius(run.end), predicted, 0.25 * h)
           << (scheme == Scheme::Explicit ? "explicit" : "semi-implicit") << ", nu " << nu;
-      ASSERT_EQ(end.curves.curves.size(), 1u);
+      ASSERT_EQ(run.end.curves.curves.size(), 1u);
     }
 }
 
