@@ -305,11 +305,11 @@ def write_tables(records, failed, out_dir, n_models):
         for run in ["explicit", "explicit keep_segments", "semi_implicit dt=0.25h^2", "semi_implicit auto dt"]:
             rows = [r for r in records if r["model"] in scheme_models and r["run"] == run
                     and r["input"] == "CGAL_SDF_k5_l0.26"]
+            paired = [r for r in rows if has_cd(r)]
             if rows:
                 lines.append(
                     f"| {run} | {mean(rows, lambda r: r['time_step_h2']):.3f} | "
-                    f"{mean([r for r in rows if has_cd(r)], lambda r: r['before']['CD']):.3f} | "
-                    f"{mean([r for r in rows if has_cd(r)], lambda r: r['after']['CD']):.3f} | "
+                    f"{mean(paired, lambda r: r['before']['CD']):.3f} | {mean(paired, lambda r: r['after']['CD']):.3f} | "
                     f"{sum(r['after']['CD'] < r['before']['CD'] for r in rows)}/"
                     f"{sum(r['after']['CD'] > r['before']['CD'] for r in rows)} | "
                     f"{mean(rows, lambda r: r['steps']):.0f} | {sum(not r['converged'] for r in rows)}/{len(rows)} | "
