@@ -93,6 +93,17 @@ LevelSetFlow::LevelSetFlow(const Vertices& V, const Faces& F, const Differential
 
 LevelSetFlow::~LevelSetFlow() = default;
 
+int LevelSetFlow::automatic_max_steps() const {
+  const int base = scheme_->implicit() ? kAutomaticSemiImplicitSteps : kAutomaticExplicitSteps;
+  const bool grows = std::find(balloon_phase_.begin(), balloon_phase_.end(), 1) != balloon_phase_.end();
+  const bool shrinks = std::find(balloon_phase_.begin(), balloon_phase_.end(), 0) != balloon_phase_.end();
+  if (options_.balloon == 0 || !grows || !shrinks) return base;
+  // An explicit balloon front moves |nu| dt per step, dt ~ h^2: its travel, not the curvature, sets the steps.
+  const double diagonal = (V_.colwise().maxCoeff() - V_.colwise().minCoeff()).norm();
+  const double travel_steps = std::ceil(2 * diagonal / (std::abs(options_.balloon) * dt_));
+  return static_cast<int>(std::clamp(travel_steps, static_cast<double>(base), 100.0 * base));
+}
+
 double LevelSetFlow::automatic_time_step() const {
   // Stable for all but the stiffest 5% of vertices (slivers); in the explicit weak scheme those get their lumped
   // mass scaled up, which slows them without moving the steady state.

@@ -61,9 +61,6 @@ DifferentialOperators set_up(const Vertices& V, const Faces& F, const IntVector&
       build_operators(V, F, {}, OperatorOptions{paper || options.criterion == Criterion::Colour, paper});
   check_labels(face_labels, ops.topology.num_faces);
   RefineReport& report = result.report;
-  report.max_steps = options.flow.max_steps >= 0               ? options.flow.max_steps
-                     : options.flow.scheme == Scheme::Explicit ? kAutomaticExplicitSteps
-                                                               : kAutomaticSemiImplicitSteps;
   result.indicator = indicator_for(V, F, ops, options, report.gamma);
   report.fit_kind_counts.assign(4, 0);
   for (const auto& fit : ops.fits) ++report.fit_kind_counts[static_cast<int>(fit.kind)];
@@ -262,6 +259,7 @@ RefineResult detail::refine(const Vertices& V, const Faces& F, const IntVector& 
                                           [&](int v, int phase) { return input_phases(v) == phase ? -1.0 : 1.0; }),
                    F, g);
   report.time_step = flow.time_step();
+  report.max_steps = options.flow.max_steps >= 0 ? options.flow.max_steps : flow.automatic_max_steps();
   report.mean_edge_length = flow.mean_edge_length();
   report.max_band_size = flow.band_size();
   report.seconds_precompute = seconds_since(start);

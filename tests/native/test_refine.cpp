@@ -400,6 +400,30 @@ TEST(Refine, AutomaticStepCapDependsOnTheScheme) {
   EXPECT_THROW(refine(m.V, m.F, labels, options), std::invalid_argument);
 }
 
+// A balloon front's travel takes steps in proportion to distance / (|nu| dt): the automatic cap makes room for
+// crossing the bounding box's diagonal twice (at most 100x the base), and only where a balloon front exists.
+TEST(Refine, AutomaticStepCapMakesRoomForBalloonTravel) {
+  const auto m = square_grid(40, 1.0);
+  const double diagonal = (m.V.colwise().maxCoeff() - m.V.colwise().minCoeff()).norm();
+  const IntVector disc = label_faces(m, [](const Vec3& c) { return c.norm() < 0.5 ? 0 : -1; });
+  RefineOptions options;
+  options.criterion = Criterion::Constriction;
+  for (const double balloon : {0.5, -0.001}) {
+    options.flow.balloon = balloon;
+    options.flow.max_steps = -1;
+    const RefineResult r = refine(m.V, m.F, disc, options);
+    const double travel = std::ceil(2 * diagonal / (std::abs(balloon) * r.report.time_step));
+    EXPECT_GT(travel, kAutomaticExplicitSteps) << "the base cap would stop the travel (nu " << balloon << ")";
+    EXPECT_EQ(r.report.max_steps, std::min(travel, 100.0 * kAutomaticExplicitSteps)) << "nu " << balloon;
+    if (balloon < 0) EXPECT_EQ(r.report.max_steps, 100 * kAutomaticExplicitSteps) << "a weak balloon: the bound";
+    EXPECT_TRUE(r.report.converged) << "nu " << balloon << ": " << r.report.reason;
+  }
+  // Between two labelled segments the balloon cancels: nothing travels, the base cap stays.
+  const IntVector halves = label_faces(m, [](const Vec3& c) { return c.x() < 0 ? 0 : 1; });
+  const RefineResult r = refine(m.V, m.F, halves, options);
+  EXPECT_EQ(r.report.max_steps, kAutomaticExplicitSteps);
+}
+
 TEST(Refine, SmallBandOnALargeMeshGivesTheCurve) {
   // A long tube (19 200 vertices) cut once: the bands cover about 3% of the mesh, so the curves are extracted from
   // the bands alone. The loop around a cylinder is a geodesic: it stays where it starts, one closed curve.

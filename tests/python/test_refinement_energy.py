@@ -118,15 +118,18 @@ def test_dumbbell_loop_settles_at_the_neck():
     assert out["curves"][0]["length"] == pytest.approx(2 * np.pi * 0.2, rel=0.02)
 
 
-@pytest.mark.parametrize("scheme", ["explicit", "semi_implicit"])
-def test_region_shrinks_onto_a_colour_edge_and_stops(scheme):
-    # Red above a wavy latitude, blue below; a region z > -0.3 shrunk by the balloon stops on the colour edge. The
-    # explicit front oscillates about the narrow valley of g there: the run still ends stationary.
-    V, F = icosphere(5)
+@pytest.mark.parametrize("level, start, scheme", [(5, -0.3, "explicit"), (5, -0.3, "semi_implicit"),
+                                                   (6, -0.6, "explicit")])
+def test_region_shrinks_onto_a_colour_edge_and_stops(level, start, scheme):
+    # Red above a wavy latitude, blue below; a region z > start shrunk by the balloon stops on the colour edge. The
+    # explicit front oscillates about the narrow valley of g there: the run still ends stationary. On icosphere 6
+    # from z > -0.6 the front travels 0.8 at |nu| dt ~ h^2 per step: more steps than the base cap, which the
+    # automatic cap makes room for.
+    V, F = icosphere(level)
     edge = lambda angle: 0.2 + 0.15 * np.sin(3 * angle)
     red = V[:, 2] > edge(np.arctan2(V[:, 1], V[:, 0]))
     colours = np.where(red[:, None], [0.9, 0.1, 0.1], [0.1, 0.3, 0.9])
-    labels = np.where(V[F].mean(axis=1)[:, 2] > -0.3, 0, -1).astype(np.int32)
+    labels = np.where(V[F].mean(axis=1)[:, 2] > start, 0, -1).astype(np.int32)
     out = _segrefine.refine(V, F, labels, criterion="colour", vertex_colours=colours, balloon=-1.0, scheme=scheme)
     assert out["report"]["converged"], out["report"]["reason"]
     assert len(out["curves"]) == 1

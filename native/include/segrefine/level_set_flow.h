@@ -33,6 +33,8 @@ enum class Scheme {
   Explicit,      // U^{n+1} = U^n + dt A(U^n) U^n, the paper's scheme
 };
 
+// The automatic step cap's base: a safety net converging runs do not reach. Where a balloon front can travel, the
+// cap grows to the steps that travel takes (LevelSetFlow::automatic_max_steps).
 constexpr int kAutomaticExplicitSteps = 10000;
 constexpr int kAutomaticSemiImplicitSteps = 2000;
 
@@ -41,8 +43,8 @@ struct FlowOptions {
   Divergence divergence = Divergence::Weak;
   int band_rings = 5;        // Omega = the k-ring of the curves (Step 2); the paper uses 7 (docs/design.md)
   int reinit_interval = 40;  // reinitialise to signed distances every k steps (the paper: 20-40)
-  // Hard cap (docs/design.md, "Convergence"); -1 = automatic: kAutomaticExplicitSteps explicit steps or
-  // kAutomaticSemiImplicitSteps semi-implicit ones, a safety net that converging runs do not reach.
+  // Hard cap (docs/design.md, "Convergence"); -1 = automatic (LevelSetFlow::automatic_max_steps), a safety net
+  // that converging runs do not reach.
   int max_steps = -1;
   // Time step; 0 = automatic, from dt_stable = 2 / lambda, lambda the 95th percentile over vertices of Gershgorin
   // bounds on the P1 Laplacian's eigenvalues. Explicit: the paper's rule (1/100 of the squared total curve length)
@@ -142,6 +144,10 @@ class LevelSetFlow {
   // Phase bands built, the first builds included.
   int band_rebuilds() const { return rebuilds_; }
   double time_step() const { return dt_; }
+  // The cap of max_steps = -1: kAutomaticExplicitSteps or kAutomaticSemiImplicitSteps, or, where a balloon front
+  // can travel (nu != 0 between a phase it grows and one it shrinks), the steps a front at speed |nu| needs to
+  // cross the mesh's bounding-box diagonal twice, if more (at most 100x the base: a bounded safety net).
+  int automatic_max_steps() const;
   // Most Krylov iterations any semi-implicit solve needed so far.
   int solver_iterations() const;
   // Semi-implicit steps that had to be split into substeps.
