@@ -6,7 +6,8 @@ Stages, each a refine() of the same input: the conversion alone (labels -> level
 max_steps=0 search_width=0), the search alone (max_steps=0), the flow alone (search_width=0), the default; and the
 default with every face whose label the refinement leaves as the conversion gave it put back to its input label
 ("unmoved faces kept": a post-process here, to measure what the conversion's relabelling costs). Prints the mean CD,
-RI and HD over the 38 models, CD's worst model, and the models whose RI rises most."""
+RI and HD over the 38 models, CD's worst model, the models whose RI rises most, and RI and HD against the other
+humans alone (segmentation 0 left out: against itself the input scores 0, so any change costs there)."""
 import argparse
 import pathlib
 import sys
@@ -29,7 +30,7 @@ def inputs_of(model_labels, pairs, model):
 
 
 def study(native, psb, names):
-    """{input: {stage: [(model, scores in, scores out)]}}."""
+    """{input: {stage: [(model, scores in, scores out, scores in against the others, scores out against them)]}}."""
     table = {name: {stage: [] for stage, _ in STAGES + [("unmoved faces kept", None)]} for name in names}
     for model in psb_evaluate.model_ids(psb):
         V, F = native.read_mesh(str(psb / "off" / f"{model}.off"))
@@ -38,10 +39,12 @@ def study(native, psb, names):
         for name in names:
             labels = inputs_of(truths, pairs, model)[name]
             before = psb_evaluate.scores(native, V, F, labels, truths)
+            before_others = psb_evaluate.scores(native, V, F, labels, truths[1:])
             out = {stage: native.refine(V, F, labels, **options)["face_labels"] for stage, options in STAGES}
             out["unmoved faces kept"] = np.where(out["conversion"] == out["default"], labels, out["default"])
             for stage, result in out.items():
-                table[name][stage].append((model, before, psb_evaluate.scores(native, V, F, result, truths)))
+                table[name][stage].append((model, before, psb_evaluate.scores(native, V, F, result, truths),
+                                           before_others, psb_evaluate.scores(native, V, F, result, truths[1:])))
     return table
 
 
@@ -54,15 +57,19 @@ def main():
     table = study(native, pathlib.Path(args.psb), args.inputs.split(","))
     for name, stages in table.items():
         first = stages["default"]
-        print(f"{name}: in CD {np.nanmean([b['CD'] for _, b, _ in first]):.4f} "
-              f"RI {np.mean([b['RI'] for _, b, _ in first]):.4f} HD {np.mean([b['HD'] for _, b, _ in first]):.4f}")
+        print(f"{name}: in CD {np.nanmean([r[1]['CD'] for r in first]):.4f} "
+              f"RI {np.mean([r[1]['RI'] for r in first]):.4f} HD {np.mean([r[1]['HD'] for r in first]):.4f}  "
+              f"against the others: RI {np.mean([r[3]['RI'] for r in first]):.4f} "
+              f"HD {np.mean([r[3]['HD'] for r in first]):.4f}")
         for stage, rows in stages.items():
-            cd_change = np.array([a["CD"] - b["CD"] for _, b, a in rows])
-            ri_change = [(a["RI"] - b["RI"], m) for m, b, a in rows]
+            cd_change = np.array([a["CD"] - b["CD"] for _, b, a, _, _ in rows])
+            ri_change = [(a["RI"] - b["RI"], m) for m, b, a, _, _ in rows]
             rises = ", ".join(f"{m} {d:+.3f}" for d, m in sorted(ri_change, reverse=True)[:3])
-            print(f"  {stage:20s} CD {np.nanmean([a['CD'] for _, _, a in rows]):.4f} "
-                  f"(worst {np.nanmax(cd_change):+.3f})  RI {np.mean([a['RI'] for _, _, a in rows]):.4f}  "
-                  f"HD {np.mean([a['HD'] for _, _, a in rows]):.4f}  RI rises most: {rises}")
+            print(f"  {stage:20s} CD {np.nanmean([r[2]['CD'] for r in rows]):.4f} "
+                  f"(worst {np.nanmax(cd_change):+.3f})  RI {np.mean([r[2]['RI'] for r in rows]):.4f}  "
+                  f"HD {np.mean([r[2]['HD'] for r in rows]):.4f}  against the others: RI "
+                  f"{np.mean([r[4]['RI'] for r in rows]):.4f} HD {np.mean([r[4]['HD'] for r in rows]):.4f}  "
+                  f"RI rises most: {rises}")
 
 
 if __name__ == "__main__":
