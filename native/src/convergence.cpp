@@ -86,6 +86,12 @@ bool ConvergenceMonitor::end_period(const ZeroLevelSet& curves, double energy, d
   const auto now = crossings(curves);
   const Motion moved = motion(crossings_, now);
   crossings_ = now;
+  if (tolerance * scale > 0) {
+    const double ratio = moved.mean / (tolerance * scale);
+    if (first_ratio_ < 0) first_ratio_ = ratio;
+    const double done = ratio <= 1 || first_ratio_ <= 1 ? 1.0 : std::log(first_ratio_ / ratio) / std::log(first_ratio_);
+    progress_ = std::max(progress_, std::clamp(done, 0.0, 1.0));
+  }
   // Net motion over the window (the oldest snapshot that is at most a reference time old, or kWindowPeriods
   // periods): each front's mean displacement must stay below the tolerance scaled to the window's flow time. A
   // front oscillating in place passes, one drifting does not, however the others behave.

@@ -18,6 +18,9 @@ namespace {
 
 double seconds_since(double start) { return thread_seconds() - start; }
 
+// The progress fraction a run reports until it ends: 1 means stationary.
+constexpr double kProgressBeforeTheEnd = 0.99;
+
 void check_labels(const IntVector& face_labels, int num_faces) {
   if (face_labels.size() != num_faces) {
     std::ostringstream s;
@@ -140,8 +143,12 @@ std::vector<int> flow_loop(const Vertices& V, const Faces& F, const MeshTopology
     report.energy_history.push_back(energy);
     for (int p = 0; p < flow.num_phases(); ++p)
       if (flow.phase_size(p) == 0 && vanished_at[p] < 0) vanished_at[p] = step;
-    if (options.progress && !options.progress(static_cast<double>(step) / std::max(1, max_steps), current))
-      throw Cancelled();
+    // The fraction done: whichever is further, the convergence or the steps toward the cap; 1 only once stationary.
+    const double fraction =
+        stationary ? 1.0
+                   : std::min(kProgressBeforeTheEnd,
+                              std::max(convergence.progress(), static_cast<double>(step) / std::max(1, max_steps)));
+    if (options.progress && !options.progress(fraction, current)) throw Cancelled();
     period_steps = 0;
     if (stationary) {
       report.converged = true;

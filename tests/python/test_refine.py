@@ -90,6 +90,21 @@ def test_progress_reports_curves_and_cancel_raises():
     assert seen[0][1] == 1
 
 
+def test_progress_follows_the_convergence_and_ends_at_one():
+    # The fraction is the convergence's (the motion per period falling toward the tolerance), not the steps over the
+    # safety cap: halfway through a converging run it is well past the steps' share, and 1 only at the end.
+    V, F, labels = disc_problem()
+    seen = []
+    out = _segrefine.refine(V, F, labels, criterion="constriction",
+                            progress=lambda fraction, curves: seen.append(fraction) or True)
+    report = out["report"]
+    assert report["reason"] == "stationary"
+    assert len(seen) == report["reinitialisations"] + 1
+    assert all(a <= b for a, b in zip(seen, seen[1:])), "never decreasing"
+    assert seen[-1] == 1 and max(seen[:-1]) < 1
+    assert seen[len(seen) // 2] > max(0.3, 2 * report["steps"] / report["max_steps"])
+
+
 def test_gil_is_released_while_refining():
     V, F, labels = disc_problem(n=60)
     ticks = []

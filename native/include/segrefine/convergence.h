@@ -21,6 +21,10 @@ class ConvergenceMonitor {
   // The curves and their J at the end of a period of `flow_time` (steps times dt); true once
   // FlowOptions::convergence_periods periods in a row were quiet.
   bool end_period(const ZeroLevelSet& curves, double energy, double flow_time);
+  // How far the run has come toward its stationary state, in [0, 1], never decreasing: the crossings' mean motion
+  // in a period over its quiet threshold, on a log scale from the first period's ratio (1 at the threshold). The
+  // step cap is a safety net, so steps over the cap say little about when a run ends.
+  double progress() const { return progress_; }
 
  private:
   // (edge, position along it, front) of every edge crossing, sorted by edge; a front is a pair of phases.
@@ -53,6 +57,7 @@ class ConvergenceMonitor {
   std::vector<double> energies_;  // J at the end of every period, the start first
   double previous_motion_ = -1, previous_decrease_ = -1;
   int quiet_periods_ = 0;
+  double first_ratio_ = -1, progress_ = 0;
 };
 
 }  // namespace segrefine

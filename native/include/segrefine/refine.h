@@ -35,8 +35,9 @@ struct RefineOptions {
   // The paper's single level set U with alternating signs: only for segmentations whose adjacency graph is
   // two-colourable (kept to compare against; the default handles any segmentation).
   bool single_level_set = false;
-  // Called every reinitialisation period with the fraction done and the current curves; returning false cancels
-  // (refine then throws Cancelled).
+  // Called every reinitialisation period with the fraction done (ConvergenceMonitor::progress, or the steps over
+  // the cap if further; 1 at the stationary state) and the current curves; returning false cancels (refine then
+  // throws Cancelled).
   std::function<bool(double, const ZeroLevelSet&)> progress;
 };
 
