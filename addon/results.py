@@ -3,12 +3,16 @@
 the warnings the operator reports.
 
 A summary is a plain dict (it is stored as JSON on the output curve object): segments before and after, the
-segments that vanished, split or merged named by the user's labels, the depth up to which a segment may vanish
-and the boundary length before and after (world space), how the run ended and what to do about it, the wall time
-and which mesh was refined.
+segments that vanished, split or merged named by the user's labels, the depth up to which a segment may vanish,
+whether a growing balloon lost the region it was to grow, the boundary length before and after (world space), how
+the run ended and what to do about it, the wall time and which mesh was refined.
 """
 
 TOPOLOGY_EVENTS = ("vanished", "split", "merged")
+# The balloon nu grows a region only where its boundary's curvature is below nu (Eq. 4: the front moves at
+# g (nu - curvature)), in world units: a small seed shrinks away under a weak balloon.
+BALLOON_ADVICE = ("the balloon grows a region only where its boundary bends less than Balloon (a disc of radius r "
+                  "needs more than 1/r): raise Balloon")
 
 
 def stopped_at_cap(report):
@@ -30,10 +34,10 @@ def outcome(report):
     return False, "%s after %d steps" % (reason[:1].upper() + reason[1:], steps), ""
 
 
-def summarise(report, labels_before, labels_after, names=None, mesh="", keep_segments=False):
+def summarise(report, labels_before, labels_after, names=None, mesh="", keep_segments=False, balloon=0.0):
     """The summary of a run: `report` the core's (user label values), `labels_before`/`labels_after` the segment
     labels present before and after (-1 = unlabelled is no segment), `names` the user's name of each label (default:
-    the number), `mesh` which mesh was refined (mesh_input.mesh_description)."""
+    the number), `mesh` which mesh was refined (mesh_input.mesh_description), `balloon` the run's."""
     names = names or {}
 
     def named(labels):
@@ -52,6 +56,8 @@ def summarise(report, labels_before, labels_after, names=None, mesh="", keep_seg
     }
     for kind in TOPOLOGY_EVENTS:
         summary[kind] = named(e["label"] for e in report.get("events", ()) if e.get("kind") == kind)
+    # A region the growing balloon was to grow into the unlabelled rest vanished instead.
+    summary["balloon_too_weak"] = bool(balloon > 0 and summary["vanished"] and min(labels_before, default=0) < 0)
     summary["warnings"] = _warnings(summary)
     return summary
 
@@ -64,6 +70,8 @@ def _warnings(summary):
         size = "a segment at most %.3g deep may; " % summary["vanishing_depth"] if summary["vanishing_depth"] else ""
         warnings.append("segment%s %s vanished (%sturn on Keep Segments to keep every segment)"
                         % ("s" if len(summary["vanished"]) > 1 else "", ", ".join(summary["vanished"]), size))
+    if summary.get("balloon_too_weak"):
+        warnings.append(BALLOON_ADVICE)
     if summary["loose_vertices"]:
         warnings.append("%d loose vertices were left out (they get no label)" % summary["loose_vertices"])
     return warnings
@@ -78,6 +86,8 @@ def rows(summary):
                         'ERROR' if kind == "vanished" else 'NONE'))
     if summary["vanished"] and not summary["keep_segments"]:
         out.append(("Flow \u203a Keep All keeps every segment", 'INFO'))
+    if summary.get("balloon_too_weak"):
+        out.append(("Raise Balloon: it grows a region only where the boundary bends less than Balloon", 'INFO'))
     out.append(("Boundary: %.4g \u2192 %.4g" % (summary["length_before"], summary["length_after"]), 'NONE'))
     out.append(("%s, %.3g s" % (summary["ended"], summary["seconds"]),
                 'CHECKMARK' if summary["converged"] else 'ERROR'))

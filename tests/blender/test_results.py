@@ -62,3 +62,22 @@ def test_the_redo_options_override_the_panel_for_one_run(addon, painted):
     assert bpy.ops.segrefine.refine(keep_segments=True) == {'FINISHED'}
     assert addon.outputs.last_results(painted)["vanished"] == []
     assert not bpy.context.scene.segrefine.keep_segments
+
+
+@pytest.mark.parametrize("balloon", [1.0, -1.0])
+def test_a_seed_the_balloon_cannot_grow_says_so(addon, scene, balloon):
+    # A seed of geodesic radius 0.3 on the unit sphere, the rest unlabelled: its boundary bends by cot 0.3 = 3.2, more
+    # than a balloon of 1 pushes, so it shrinks away, and the results say to raise Balloon; a shrinking balloon
+    # (-1) is meant to shrink it and says nothing of the kind.
+    obj = sphere_object(subdivisions=4)
+    seed = np.where(polygon_centres(obj)[:, 2] > np.cos(0.3), 0, -1).astype(np.int32)
+    obj.data.attributes.new("seed", 'INT', 'FACE').data.foreach_set("value", seed)
+    settings = scene.segrefine
+    settings.segmentation_source, settings.attribute_name = 'ATTRIBUTE', "seed"
+    settings.criterion, settings.balloon = 'CONSTRICTION', balloon
+    assert bpy.ops.segrefine.refine() == {'FINISHED'}
+    summary = addon.outputs.last_results(obj)
+    assert summary["vanished"] == ["0"] and summary["converged"]
+    assert summary["balloon_too_weak"] == (balloon > 0)
+    assert (addon.results.BALLOON_ADVICE in summary["warnings"]) == (balloon > 0)
+    assert any(text.startswith("Raise Balloon") for text, _ in addon.results.rows(summary)) == (balloon > 0)
