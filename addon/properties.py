@@ -126,8 +126,10 @@ class SegrefineSettings(bpy.types.PropertyGroup):
     gamma: option_property("gamma", "Gamma", "Concavity sensitivity (Eq. 5); 0 = automatic, scale-free",
                            soft_max=100.0)
     gamma_automatic: automatic_checkbox("gamma", 1.0)
-    balloon: option_property("balloon", "Balloon", "Balloon force nu: positive grows the segments, negative shrinks "
-                             "them (Figs. 7-8)", soft_min=-1.0, soft_max=1.0)
+    balloon: option_property("balloon", "Balloon", "Balloon force nu: positive grows the segments into the unlabelled "
+                             "rest, negative shrinks them (Figs. 7-8); a region grows only where its boundary bends "
+                             "less than nu (a disc of radius r, in world units, needs more than 1/r)",
+                             soft_min=-10.0, soft_max=10.0)
     keep_segments: option_property("keep_segments", "Keep Segments", "Never let a segment vanish")
     vanishing_depth: option_property("vanishing_depth", "Min Depth", "A segment no deeper than this fraction of "
                                      "the square root of the surface area (or 3 edges, the larger) may vanish; deeper "
