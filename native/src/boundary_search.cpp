@@ -47,11 +47,19 @@ void edge_distances(const Vertices& V, const MeshTopology& t, const std::vector<
   }
 }
 
-// Depth of each label: the largest distance of its vertices from the vertices it shares with another label.
-std::map<int, double> segment_depths(const Vertices& V, const Faces& F, const MeshTopology& t,
-                                     const IntVector& face_labels) {
-  const int kShared = -3, kUnseen = -2;
-  IntVector vertex_label = IntVector::Constant(t.num_vertices, kUnseen);
+// Every vertex's distance from its label's boundary (the vertices it shares with another label) and its label
+// (kShared on a boundary), and each label's depth: the largest of those distances.
+constexpr int kShared = -3, kUnseen = -2;
+struct Depths {
+  Vector distance;
+  IntVector vertex_label;
+  std::map<int, double> depth;
+};
+
+Depths segment_depths(const Vertices& V, const Faces& F, const MeshTopology& t, const IntVector& face_labels) {
+  Depths out;
+  IntVector& vertex_label = out.vertex_label;
+  vertex_label = IntVector::Constant(t.num_vertices, kUnseen);
   for (int f = 0; f < t.num_faces; ++f)
     for (int k = 0; k < 3; ++k) {
       int& l = vertex_label(F(f, k));
@@ -61,13 +69,12 @@ std::map<int, double> segment_depths(const Vertices& V, const Faces& F, const Me
   for (int v = 0; v < t.num_vertices; ++v)
     if (vertex_label(v) == kShared) seeds.push_back(v);
   // Two vertices inside different labels are never adjacent, so the walk needs no filter to stay in each label.
-  Vector distance = Vector::Constant(t.num_vertices, INFINITY);
+  out.distance = Vector::Constant(t.num_vertices, INFINITY);
   edge_distances(
-      V, t, seeds, INFINITY, [](int) { return true; }, distance, reached);
-  std::map<int, double> depth;
+      V, t, seeds, INFINITY, [](int) { return true; }, out.distance, reached);
   for (int v : reached)
-    if (vertex_label(v) >= 0) depth[vertex_label(v)] = std::max(depth[vertex_label(v)], distance(v));
-  return depth;
+    if (vertex_label(v) >= 0) out.depth[vertex_label(v)] = std::max(out.depth[vertex_label(v)], out.distance(v));
+  return out;
 }
 
 // The input's areas: per face, and per label.
@@ -120,20 +127,23 @@ std::vector<Tube> build_tubes(const Vertices& V, const Faces& F, const MeshTopol
                               const Areas& area, double h, const SearchOptions& options, SearchResult& result) {
   // A tube stops kCoreRings short of a segment's depth, so every segment deeper than the vanishing depth keeps a
   // core the search and the flow cannot take: only small segments may vanish.
-  const std::map<int, double> depth = segment_depths(V, F, t, face_labels);
+  const Depths depths = segment_depths(V, F, t, face_labels);
   const double vanishing = std::max(options.vanishing_depth * std::sqrt(area.mesh), kVanishingDepthRings * h);
   result.vanishing_depth = vanishing;
-  auto reach_into = [&](int label, double width) {
-    const auto it = depth.find(label);
-    const double d = it == depth.end() ? 0.0 : it->second;
-    return d > vanishing ? std::min(width, d - kCoreRings * h) : width;
+  // How far from its boundary a segment may be taken: all of a small one, all but a core of a deeper one.
+  auto outside_core = [&](int label) {
+    const auto it = depths.depth.find(label);
+    const double d = it == depths.depth.end() ? 0.0 : it->second;
+    return d > vanishing ? d - kCoreRings * h : INFINITY;
   };
+  auto reach_into = [&](int label, double width) { return std::min(width, outside_core(label)); };
 
   result.free_vertices.assign(t.num_vertices, 0);
   result.fidelity_rate.setZero(t.num_vertices);
   Vector distance = Vector::Constant(t.num_vertices, INFINITY);
   std::vector<int> reached;
   std::vector<Tube> tubes;
+  std::map<int, double> segment_lambda;  // the largest lambda of a segment's tubes
   for (const auto& [pair, pair_seeds] : interface_vertices(t, face_labels)) {
     Tube tube;
     tube.a = pair.first;
@@ -164,10 +174,19 @@ std::vector<Tube> build_tubes(const Vertices& V, const Faces& F, const MeshTopol
         }
       }
     for (int v : reached) distance(v) = INFINITY;
+    for (int l : {tube.a, tube.b}) segment_lambda[l] = std::max(segment_lambda[l], tube.lambda);
     std::sort(tube.faces.begin(), tube.faces.end());
     tube.faces.erase(std::unique(tube.faces.begin(), tube.faces.end()), tube.faces.end());
     tubes.push_back(std::move(tube));
   }
+  if (!options.confine_flow)
+    for (int v = 0; v < t.num_vertices; ++v) {
+      const auto it = segment_lambda.find(depths.vertex_label(v));
+      if (it != segment_lambda.end() && depths.distance(v) < outside_core(it->first)) {
+        result.free_vertices[v] = 1;
+        result.fidelity_rate(v) = std::max(result.fidelity_rate(v), it->second);
+      }
+    }
   return tubes;
 }
 

@@ -76,6 +76,7 @@ SearchResult search_stage(const Vertices& V, const Faces& F, const MeshTopology&
   const auto start = thread_seconds();
   SearchOptions search_options = options.search;
   if (!search_options.fidelity) search_options.fidelity = automatic_fidelity(options.criterion);
+  search_options.confine_flow = flow_confined_to_tubes(options.criterion);
   report.fidelity = *search_options.fidelity;
   SearchResult search = search_boundaries(V, F, t, face_labels, g, search_options);
   if (options.flow.keep_segments) {
@@ -229,6 +230,8 @@ double curve_energy(const ZeroLevelSet& curves, const Faces& F, const Vector& g)
 }
 
 double automatic_fidelity(Criterion criterion) { return criterion == Criterion::Constriction ? 0.02 : 0.6; }
+
+bool flow_confined_to_tubes(Criterion criterion) { return criterion != Criterion::Constriction; }
 
 RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_labels, const RefineOptions& options) {
   return detail::refine(V, F, face_labels, options, {});

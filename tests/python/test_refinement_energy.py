@@ -106,11 +106,14 @@ def test_meridian_of_a_torus_stays_where_it_is():
         assert np.abs(theta - target).max() < 1.5 * step, "within one ring of the start (and a half for the label)"
 
 
-def test_dumbbell_loop_settles_at_the_neck():
+@pytest.mark.parametrize("start", [0.22, 0.45, -0.3])
+def test_dumbbell_loop_settles_at_the_neck(start):
+    # From 0.45 the neck lies beyond the search's tube (0.76 along the profile against a half-width of 0.48): the
+    # flow, which may move any vertex outside the segments' cores under this criterion, takes the loop there.
     z = np.linspace(-1, 1, 161)
     r = np.sqrt(np.clip(1 - z ** 2, 0, None)) * (0.55 - 0.35 * np.cos(2 * np.pi * z))
     V, F = revolution(np.column_stack([r, z]), 96)  # small triangles at the poles
-    out = _segrefine.refine(V, F, ring_labels(V, F, 0.22), criterion="constriction")
+    out = _segrefine.refine(V, F, ring_labels(V, F, start), criterion="constriction")
     assert out["report"]["converged"], out["report"]["reason"]
     assert len(out["curves"]) == 1
     points = out["curves"][0]["points"]

@@ -31,6 +31,9 @@ struct SearchOptions {
   // keeps CGAL's slivers of over-segmentation), it improves CD on the SDF, VSA, other-side displaced and unchanged
   // human inputs and leaves the displaced one as it is (docs/evaluation.md).
   double vanishing_depth = 0.06;
+  // false: the flow may move every vertex of a labelled segment outside its core (kCoreRings short of its depth),
+  // not only those in a tube; the search stays in its tubes (refine.h, flow_confined_to_tubes).
+  bool confine_flow = true;
 };
 
 constexpr double kMinimumTubeRings = 2.0;
@@ -39,8 +42,8 @@ constexpr double kCoreRings = 2.0;
 
 struct SearchResult {
   IntVector face_labels;            // #F labels after the search (the input's where nothing moved)
-  std::vector<char> free_vertices;  // #V: inside some tube (the flow may move their phase); empty = no tube
-  Vector fidelity_rate;             // #V lambda of the tube the vertex lies in (the largest), 0 outside
+  std::vector<char> free_vertices;  // #V: the flow may move their phase (in some tube, or outside the cores)
+  Vector fidelity_rate;             // #V lambda of the tube the vertex lies in or whose segment it is in (the largest)
   int tubes = 0;                    // labelled boundaries searched
   int sweeps = 0;                   // passes over the boundaries until no face changed (at most kMaxSweeps)
   double vanishing_depth = 0;       // the depth (mesh units) a segment may have and still vanish
