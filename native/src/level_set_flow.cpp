@@ -93,15 +93,16 @@ LevelSetFlow::LevelSetFlow(const Vertices& V, const Faces& F, const Differential
 
 LevelSetFlow::~LevelSetFlow() = default;
 
-int LevelSetFlow::automatic_max_steps() const {
+int LevelSetFlow::automatic_max_steps(bool curvature_travel) const {
   const int base = scheme_->implicit() ? kAutomaticSemiImplicitSteps : kAutomaticExplicitSteps;
+  const double diagonal = (V_.colwise().maxCoeff() - V_.colwise().minCoeff()).norm();
+  // Explicit steps are dt ~ h^2 long: a travel, not the mesh's quality, sets how many it takes.
+  double travel_time = curvature_travel ? kCurvatureTravelTime * diagonal * diagonal : 0.0;
   const bool grows = std::find(balloon_phase_.begin(), balloon_phase_.end(), 1) != balloon_phase_.end();
   const bool shrinks = std::find(balloon_phase_.begin(), balloon_phase_.end(), 0) != balloon_phase_.end();
-  if (options_.balloon == 0 || !grows || !shrinks) return base;
-  // An explicit balloon front moves |nu| dt per step, dt ~ h^2: its travel, not the curvature, sets the steps.
-  const double diagonal = (V_.colwise().maxCoeff() - V_.colwise().minCoeff()).norm();
-  const double travel_steps = std::ceil(2 * diagonal / (std::abs(options_.balloon) * dt_));
-  return static_cast<int>(std::clamp(travel_steps, static_cast<double>(base), 100.0 * base));
+  if (options_.balloon != 0 && grows && shrinks)
+    travel_time = std::max(travel_time, 2 * diagonal / std::abs(options_.balloon));
+  return static_cast<int>(std::clamp(std::ceil(travel_time / dt_), static_cast<double>(base), 100.0 * base));
 }
 
 double LevelSetFlow::automatic_time_step() const {

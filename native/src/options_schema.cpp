@@ -87,7 +87,7 @@ std::vector<OptionSchema> build_schema() {
       "max_steps", "--max-steps", "N", {at_least(0), {}, OptionValue(-1)},
       "step cap, a safety net converging runs do not reach (automatic: " + std::to_string(kAutomaticExplicitSteps) +
           " explicit, " + std::to_string(kAutomaticSemiImplicitSteps) +
-          " semi-implicit, more when a balloon front must travel); 0 = no flow",
+          " semi-implicit, more when a balloon front or a constriction loop must travel); 0 = no flow",
       [](auto& o) -> auto& { return o.flow.max_steps; }));
   OptionSchema gamma = field(
       "gamma", "--gamma", "G", {at_least(0), {}, automatic_zero},

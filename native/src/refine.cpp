@@ -269,7 +269,8 @@ RefineResult detail::refine(const Vertices& V, const Faces& F, const IntVector& 
                                           [&](int v, int phase) { return input_phases(v) == phase ? -1.0 : 1.0; }),
                    F, g);
   report.time_step = flow.time_step();
-  report.max_steps = options.flow.max_steps >= 0 ? options.flow.max_steps : flow.automatic_max_steps();
+  report.max_steps = options.flow.max_steps >= 0 ? options.flow.max_steps
+                                                 : flow.automatic_max_steps(!flow_confined_to_tubes(options.criterion));
   report.mean_edge_length = flow.mean_edge_length();
   report.max_band_size = flow.band_size();
   report.seconds_precompute = seconds_since(start);

@@ -424,6 +424,23 @@ TEST(Refine, AutomaticStepCapMakesRoomForBalloonTravel) {
   EXPECT_EQ(r.report.max_steps, kAutomaticExplicitSteps);
 }
 
+// Under the constriction criterion a loop travels to its neck by curve shortening, outside the search tube: the
+// automatic cap makes room for kCurvatureTravelTime diagonal^2 of flow time; under concavity the base cap stays.
+TEST(Refine, AutomaticStepCapMakesRoomForCurvatureTravel) {
+  const auto m = square_grid(120, 1.0);
+  const double diagonal = (m.V.colwise().maxCoeff() - m.V.colwise().minCoeff()).norm();
+  const IntVector halves = label_faces(m, [](const Vec3& c) { return c.x() < 0.01 ? 0 : 1; });
+  RefineOptions options;
+  options.criterion = Criterion::Constriction;
+  const RefineResult r = refine(m.V, m.F, halves, options);
+  const double travel = std::ceil(kCurvatureTravelTime * diagonal * diagonal / r.report.time_step);
+  EXPECT_GT(travel, kAutomaticExplicitSteps) << "the base cap would stop a loop's travel on this grid";
+  EXPECT_EQ(r.report.max_steps, travel);
+  EXPECT_TRUE(r.report.converged) << r.report.reason;
+  options.criterion = Criterion::Concavity;
+  EXPECT_EQ(refine(m.V, m.F, halves, options).report.max_steps, kAutomaticExplicitSteps);
+}
+
 TEST(Refine, SmallBandOnALargeMeshGivesTheCurve) {
   // A long tube (19 200 vertices) cut once: the bands cover about 3% of the mesh, so the curves are extracted from
   // the bands alone. The loop around a cylinder is a geodesic: it stays where it starts, one closed curve.

@@ -37,6 +37,9 @@ enum class Scheme {
 // cap grows to the steps that travel takes (LevelSetFlow::automatic_max_steps).
 constexpr int kAutomaticExplicitSteps = 10000;
 constexpr int kAutomaticSemiImplicitSteps = 2000;
+// A loop sliding under curve shortening to a neck a distance D away, with curvature ~ 1 / R, takes flow time of
+// order D R <= diagonal^2; the constriction tests' loops take 0.014-0.02 diagonal^2 at two resolutions.
+constexpr double kCurvatureTravelTime = 0.1;
 
 struct FlowOptions {
   Scheme scheme = Scheme::Explicit;
@@ -144,10 +147,12 @@ class LevelSetFlow {
   // Phase bands built, the first builds included.
   int band_rebuilds() const { return rebuilds_; }
   double time_step() const { return dt_; }
-  // The cap of max_steps = -1: kAutomaticExplicitSteps or kAutomaticSemiImplicitSteps, or, where a balloon front
-  // can travel (nu != 0 between a phase it grows and one it shrinks), the steps a front at speed |nu| needs to
-  // cross the mesh's bounding-box diagonal twice, if more (at most 100x the base: a bounded safety net).
-  int automatic_max_steps() const;
+  // The cap of max_steps = -1: kAutomaticExplicitSteps or kAutomaticSemiImplicitSteps, raised (at most to 100x
+  // that base: a bounded safety net) to the steps a travel needs: where a balloon front can travel (nu != 0 between
+  // a phase it grows and one it shrinks), for a front at speed |nu| to cross the mesh's bounding-box diagonal
+  // twice; with `curvature_travel` (the flow not confined to tubes), kCurvatureTravelTime of diagonal^2 of flow
+  // time, the time scale of curve shortening over the mesh.
+  int automatic_max_steps(bool curvature_travel) const;
   // Most Krylov iterations any semi-implicit solve needed so far.
   int solver_iterations() const;
   // Semi-implicit steps that had to be split into substeps.
