@@ -122,9 +122,11 @@ std::map<std::pair<int, int>, std::vector<int>> interface_vertices(const MeshTop
   return seeds;
 }
 
-// One tube per labelled boundary, marking its vertices free in `result` with the tube's lambda as fidelity rate.
+// One tube per labelled boundary, marking its vertices free in `result` with the tube's lambda as fidelity rate
+// (without confine_flow, every vertex outside the cores, with the largest lambda of its segment's tubes).
 std::vector<Tube> build_tubes(const Vertices& V, const Faces& F, const MeshTopology& t, const IntVector& face_labels,
-                              const Areas& area, double h, const SearchOptions& options, SearchResult& result) {
+                              const Areas& area, double h, const SearchOptions& options, bool confine_flow,
+                              SearchResult& result) {
   // A tube stops kCoreRings short of a segment's depth, so every segment deeper than the vanishing depth keeps a
   // core the search and the flow cannot take: only small segments may vanish.
   const Depths depths = segment_depths(V, F, t, face_labels);
@@ -179,7 +181,7 @@ std::vector<Tube> build_tubes(const Vertices& V, const Faces& F, const MeshTopol
     tube.faces.erase(std::unique(tube.faces.begin(), tube.faces.end()), tube.faces.end());
     tubes.push_back(std::move(tube));
   }
-  if (!options.confine_flow)
+  if (!confine_flow)
     for (int v = 0; v < t.num_vertices; ++v) {
       const auto it = segment_lambda.find(depths.vertex_label(v));
       if (it != segment_lambda.end() && depths.distance(v) < outside_core(it->first)) {
@@ -293,14 +295,15 @@ class SwapMoves {
 }  // namespace
 
 SearchResult search_boundaries(const Vertices& V, const Faces& F, const MeshTopology& t, const IntVector& face_labels,
-                               const Vector& g, const SearchOptions& options) {
+                               const Vector& g, const SearchOptions& options, bool confine_flow) {
   // The limits of width and fidelity are validate()'s (options_schema.h); refine() resolves an automatic fidelity.
   if (!options.fidelity) throw std::invalid_argument("search_boundaries needs a fidelity");
   SearchResult result;
   result.face_labels = face_labels;
   if (options.width == 0) return result;
   const Areas area = areas_of(V, F, t, face_labels);
-  const std::vector<Tube> tubes = build_tubes(V, F, t, face_labels, area, mean_edge_length(V, t), options, result);
+  const std::vector<Tube> tubes =
+      build_tubes(V, F, t, face_labels, area, mean_edge_length(V, t), options, confine_flow, result);
   result.tubes = static_cast<int>(tubes.size());
   const Vector edge_cost = edge_costs(V, t, g);
   result.sweeps = SwapMoves(t, face_labels, area.face, edge_cost, tubes).run(result.face_labels);

@@ -76,9 +76,9 @@ SearchResult search_stage(const Vertices& V, const Faces& F, const MeshTopology&
   const auto start = thread_seconds();
   SearchOptions search_options = options.search;
   if (!search_options.fidelity) search_options.fidelity = automatic_fidelity(options.criterion);
-  search_options.confine_flow = flow_confined_to_tubes(options.criterion);
   report.fidelity = *search_options.fidelity;
-  SearchResult search = search_boundaries(V, F, t, face_labels, g, search_options);
+  SearchResult search =
+      search_boundaries(V, F, t, face_labels, g, search_options, flow_confined_to_tubes(options.criterion));
   if (options.flow.keep_segments) {
     // A segment the search emptied gets its faces back (the flow then keeps it).
     std::map<int, int> count;

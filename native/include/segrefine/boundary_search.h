@@ -31,9 +31,6 @@ struct SearchOptions {
   // keeps CGAL's slivers of over-segmentation), it improves CD on the SDF, VSA, other-side displaced and unchanged
   // human inputs and leaves the displaced one as it is (docs/evaluation.md).
   double vanishing_depth = 0.06;
-  // false: the flow may move every vertex of a labelled segment outside its core (kCoreRings short of its depth),
-  // not only those in a tube; the search stays in its tubes (refine.h, flow_confined_to_tubes).
-  bool confine_flow = true;
 };
 
 constexpr double kMinimumTubeRings = 2.0;
@@ -52,8 +49,10 @@ struct SearchResult {
 constexpr int kMaxSearchSweeps = 3;
 
 // face_labels: #F, -1 = unlabelled. Boundaries with the unlabelled region are neither searched nor confined (the
-// balloon force decides where labelled segments go there). g: #V indicator in [0, 1].
+// balloon force decides where labelled segments go there). g: #V indicator in [0, 1]. confine_flow false: the flow
+// may move every vertex of a labelled segment outside its core (kCoreRings short of its depth), not only those in a
+// tube; the search stays in its tubes either way (refine.h, flow_confined_to_tubes).
 SearchResult search_boundaries(const Vertices& V, const Faces& F, const MeshTopology& t, const IntVector& face_labels,
-                               const Vector& g, const SearchOptions& options);
+                               const Vector& g, const SearchOptions& options, bool confine_flow = true);
 
 }  // namespace segrefine

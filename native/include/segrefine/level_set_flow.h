@@ -38,7 +38,7 @@ enum class Scheme {
 constexpr int kAutomaticExplicitSteps = 10000;
 constexpr int kAutomaticSemiImplicitSteps = 2000;
 // A loop sliding under curve shortening to a neck a distance D away, with curvature ~ 1 / R, takes flow time of
-// order D R <= diagonal^2; the constriction tests' loops take 0.014-0.02 diagonal^2 at two resolutions.
+// order D R <= diagonal^2; the dumbbell's loops take 0.014-0.02 diagonal^2 at two resolutions (docs/design.md).
 constexpr double kCurvatureTravelTime = 0.1;
 
 struct FlowOptions {
