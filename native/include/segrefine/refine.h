@@ -50,7 +50,8 @@ double automatic_fidelity(Criterion criterion);
 // Whether the flow stays in the search tubes. With a contrasted indicator the tube is the stated distance a boundary
 // may move. g = 1 (constriction) has only length, and the search's global cut would take a loop to the shortest
 // place in its tube, its segment's core, not to the nearest neck: there the search stays in its tube and the flow,
-// which follows the length downhill, may then move any vertex outside the segments' cores (search_boundaries' confine_flow).
+// which follows the length downhill, may then move any vertex outside the segments' cores (search_boundaries'
+// confine_flow).
 bool flow_confined_to_tubes(Criterion criterion);
 
 struct Cancelled : std::runtime_error {
