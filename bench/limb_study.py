@@ -3,7 +3,10 @@ crease, on the body side (-) or the limb side (+), refined with the default ener
 Prints steps, how the run ended and the mean distance of the curve to the crease in edges, and draws the limb's
 profile near the crease with every start and end ring (docs/img/limb_study.png, or --plot PATH).
 
-    PYTHONPATH=build /usr/bin/python3 bench/limb_study.py [--plot docs/img/limb_study.png]
+    PYTHONPATH=build /usr/bin/python3 bench/limb_study.py [--plot docs/img/limb_study.png] [--resolution 2]
+
+--resolution N refines the profile and the rings around N times (the same shape; the starts stay 2, 4 and 6 of
+the finer edges off).
 """
 import argparse
 import pathlib
@@ -22,8 +25,9 @@ ENGINES = (("default", {}), ("pure flow", {"search_width": 0, "fidelity": 0}))
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--plot", default=str(ROOT / "docs" / "img" / "limb_study.png"))
+    parser.add_argument("--resolution", type=int, default=1, help="profile and ring samples times N")
     args = parser.parse_args()
-    V, F, crease, h = limb()
+    V, F, crease, h = limb(samples=260 * args.resolution, around=96 * args.resolution)
     z = V[F].mean(axis=1)[:, 2]
     runs = []
     print("side  rings  energy        steps  end         distance (edges)")

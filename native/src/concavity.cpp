@@ -9,6 +9,9 @@
 namespace segrefine {
 namespace {
 
+// A curvature radius a million times the mesh's average radius is rounding of the fits, not concavity.
+constexpr double kFlatCurvature = 1e-6;
+
 // True when face f traverses edge a->b in this direction.
 bool traverses(const Faces& F, int f, int a, int b) {
   for (int k = 0; k < 3; ++k)
@@ -106,9 +109,13 @@ Vector concavity_indicator(const Vertices& V, const Faces& F, const Differential
       radius += face_area[f] * ((a + b + c) / 3 - centre).norm();
     }
     radius /= area;
+    // Flat and cylindrical parts have k_min = 0 up to rounding, and about half of their vertices round below 0;
+    // counted, they would pull the quantile to 0 wherever such parts outnumber the creases (the floor below then
+    // decides, and g saturates across a crease: the limb of the tests at twice its resolution ended at the step cap).
+    const double flat = kFlatCurvature / radius;
     std::vector<double> concave;
     for (Eigen::Index v = 0; v < K.size(); ++v)
-      if (K(v) < 0) concave.push_back(-K(v));
+      if (-K(v) > flat) concave.push_back(-K(v));
     double quantile = 0;
     if (!concave.empty()) {
       const size_t q = static_cast<size_t>(0.9 * (concave.size() - 1));

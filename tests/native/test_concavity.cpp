@@ -8,9 +8,10 @@ using namespace segrefine;
 namespace {
 
 // Cylinder r = 1 below z = 0, annulus at z = 0, cylinder r = 0.5 above: concave crease at (r = 0.5, z = 0).
-test_meshes::Mesh stepped_tube() {
-  return flow_meshes::revolution(80, 100, [](double s) {
-    const double a = 2.5 * s;
+// `length` extends the upper cylinder; rings keep their spacing, so the crease is sampled the same way.
+test_meshes::Mesh stepped_tube(double length = 2.5) {
+  return flow_meshes::revolution(80, static_cast<int>(std::lround(40 * length)), [length](double s) {
+    const double a = length * s;
     if (a < 1) return Eigen::Vector2d(1.0, a - 1);
     if (a < 1.5) return Eigen::Vector2d(1.0 - (a - 1), 0.0);
     return Eigen::Vector2d(0.5, a - 1.5);
@@ -46,7 +47,13 @@ TEST(Concavity, CreaseBetweenCylindersIsConcave) {
     }
     if (z > 0.5) g_far = std::max(g_far, 1 - g(v));
   }
-  EXPECT_LT(g_crease, 0.2);
+  // The crease ring is the tube's only concave part, so the automatic gamma (the 90th percentile of its |K|) is
+  // the crease's curvature: g is 1/2 there, and lower only with a smaller gamma.
+  EXPECT_NEAR(g_crease, 0.5, 1e-6);
+  EXPECT_NEAR(g_crease, g.minCoeff(), 1e-12);
+  ConcavityOptions sharper;
+  sharper.gamma = 0.5 * -K.minCoeff();
+  EXPECT_NEAR(concavity_indicator(m.V, m.F, ops, sharper).minCoeff(), 0.2, 1e-9);
   EXPECT_LT(g_far, 1e-6) << "cylinder walls are not concave";
 }
 
@@ -58,6 +65,19 @@ TEST(Concavity, ScaleFreeAutomaticGamma) {
   const auto scaled_ops = build_operators(m.V, m.F);
   const Vector g_scaled = concavity_indicator(m.V, m.F, scaled_ops, {});
   EXPECT_LT((g - g_scaled).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+// A cylinder's k_min is zero up to rounding, so about half its vertices come out concave by 1e-15. Those must not
+// count as concave, or the automatic gamma would depend on how much flat or cylindrical surface the mesh has (and
+// so on its resolution: a crease's curvature grows as 1/h while the rounding stays).
+TEST(Concavity, AutomaticGammaIgnoresTheFlatPartsAroundACrease) {
+  double gamma_short = 0, gamma_long = 0;
+  for (double length : {2.5, 10.0}) {
+    const auto m = stepped_tube(length);
+    const auto ops = build_operators(m.V, m.F);
+    concavity_indicator(m.V, m.F, ops, {}, length == 2.5 ? &gamma_short : &gamma_long);
+  }
+  EXPECT_NEAR(gamma_long, gamma_short, 1e-6 * gamma_short);
 }
 
 TEST(Concavity, NonOrientableMeshIsAClearError) {

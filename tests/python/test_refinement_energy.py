@@ -31,6 +31,19 @@ def test_limb_boundary_finds_the_crease_from_either_side(limb_mesh, side, rings)
     assert report["energy_after"] < report["energy_before"]
 
 
+@pytest.mark.parametrize("side", [-1, 1])
+def test_the_limb_at_twice_the_resolution_finds_its_crease(side):
+    # The same shape and start, 4 of the finer profile edges off: the crease is found as on the coarse mesh, in
+    # about as many steps (the automatic gamma follows the crease's curvature, which grows as 1/h).
+    V, F, crease, h = limb(samples=520, around=192)
+    out = _segrefine.refine(V, F, ring_labels(V, F, crease + side * 4 * h))
+    report = out["report"]
+    assert report["converged"], report["reason"]
+    assert report["steps"] <= 1000
+    points = np.vstack([c["points"] for c in out["curves"]])
+    assert np.abs(points[:, 2] - crease).mean() < 0.5 * h
+
+
 def test_a_longer_budget_changes_nothing(limb_mesh):
     V, F, crease, h = limb_mesh
     labels = ring_labels(V, F, crease - 4 * h)
