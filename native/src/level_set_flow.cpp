@@ -27,6 +27,10 @@ constexpr double kStablePercentile = 0.95;
 // its own stable rate: local time stepping; PSB 341/342 reach their stationary state in 900-2500 steps instead of
 // not at all in 5000).
 constexpr double kMaxStiffnessOverMedian = 3.0;
+// The balloon and fidelity speeds are stepped explicitly in every scheme, so a step moves a front by at most this
+// many mean edges (a Courant bound). The curvature step binds first unless the speed is large for the mesh: a
+// balloon of 100 / radius on a coarse sphere, or a mesh in millimetres with the balloon of one in metres.
+constexpr double kAreaSpeedCourant = 0.1;
 
 // The one place the options choose the time stepping.
 std::unique_ptr<FlowScheme> make_scheme(const SchemeContext& context) {
@@ -112,7 +116,10 @@ double LevelSetFlow::automatic_time_step() const {
   const size_t q = static_cast<size_t>(kStablePercentile * (bounds.size() - 1));
   std::nth_element(bounds.begin(), bounds.begin() + q, bounds.end());
   double stiff = bounds[q];
-  if (scheme_->implicit()) return options_.semi_implicit_scale * 2 / stiff;
+  const double speed =
+      std::abs(options_.balloon) + (constraints_.fidelity.size() ? constraints_.fidelity.maxCoeff() : 0);
+  const double courant = speed > 0 ? kAreaSpeedCourant * mean_edge_ / speed : INFINITY;
+  if (scheme_->implicit()) return std::min(options_.semi_implicit_scale * 2 / stiff, courant);
   if (scheme_->scales_mass()) {  // the mass scaling keeps the stiffer vertices stable
     const size_t m = bounds.size() / 2;
     std::nth_element(bounds.begin(), bounds.begin() + m, bounds.begin() + q);
@@ -125,7 +132,7 @@ double LevelSetFlow::automatic_time_step() const {
     crossed +=
         vertex_phases_(F_(f, 0)) != vertex_phases_(F_(f, 1)) || vertex_phases_(F_(f, 1)) != vertex_phases_(F_(f, 2));
   const double length = crossed * mean_edge_;
-  return std::min(length * length / 100, options_.explicit_stability * stable);
+  return std::min({length * length / 100, options_.explicit_stability * stable, courant});
 }
 
 // Per vertex, the Gershgorin bound sum_j |K_ij| / M_i on the eigenvalues of the P1 Laplacian M^-1 K: an explicit

@@ -19,6 +19,12 @@ struct Limits {
 };
 
 OptionLimit at_least(double value) { return {value, true}; }
+OptionLimit at_most(double value) { return {value, true}; }
+
+// A fidelity of 1 already keeps a boundary from crossing its whole tube (no move saves more than the whole weighted
+// length); beyond 100 the fidelity's speed, stepped explicitly, outruns the Courant bound of the automatic step on
+// irregular meshes (PSB 1, 282 and 341 diverge at 1000).
+constexpr double kMaxFidelity = 100;
 
 OptionSchema described(const char* name, const char* flag, const char* metavar, OptionType type, Limits limits,
                        std::string help) {
@@ -124,9 +130,10 @@ std::vector<OptionSchema> build_schema() {
       "segment); 0 = no search (the paper's flow)",
       [](auto& o) -> auto& { return o.search.width; }));
   // None = automatic_fidelity(criterion).
-  OptionSchema fidelity = described("fidelity", "--fidelity", "L", OptionType::Number, {at_least(0), {}, OptionValue()},
-                                    "weight of the area moved, fraction of 1 / tube half-width; automatic: the "
-                                    "criterion's (weaker for constriction)");
+  OptionSchema fidelity =
+      described("fidelity", "--fidelity", "L", OptionType::Number, {at_least(0), at_most(kMaxFidelity), OptionValue()},
+                "weight of the area moved, fraction of 1 / tube half-width; automatic: the "
+                "criterion's (weaker for constriction)");
   fidelity.nullable = true;
   fidelity.get = [](const RefineOptions& o) {
     return o.search.fidelity ? OptionValue(*o.search.fidelity) : OptionValue();

@@ -52,7 +52,9 @@ TEST(OptionsSchema, ValidateNamesTheOptionAndItsRequirement) {
   EXPECT_EQ(validation_message(options), "balloon must be finite");
   options = {};
   options.search.fidelity = -1;
-  EXPECT_EQ(validation_message(options), "fidelity must be finite and non-negative");
+  EXPECT_EQ(validation_message(options), "fidelity must lie in [0, 100]");
+  options.search.fidelity = 1000;
+  EXPECT_EQ(validation_message(options), "fidelity must lie in [0, 100]");
   options.search.fidelity.reset();  // None: automatic
   EXPECT_EQ(validation_message(options), "");
 }

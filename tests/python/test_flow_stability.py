@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import _segrefine
-from meshes import grid, irregular_grid
+from meshes import grid, icosphere, irregular_grid
 
 
 def interior(V):
@@ -85,3 +85,26 @@ def test_automatic_steps_are_stable_on_distorted_meshes():
                 energy = np.array(report["energy_history"])
                 assert np.max(np.diff(energy) / energy[:-1]) < noise, (seed, scheme, energy_options)
                 assert report["energy_after"] < 0.9 * report["energy_before"], (seed, scheme)
+
+
+@pytest.mark.parametrize("scheme", ["explicit", "semi_implicit"])
+@pytest.mark.parametrize("scale, speed", [(1.0, {"balloon": 1000.0}), (1000.0, {"balloon": 1.0}),
+                                          (1.0, {"fidelity": 100.0})])
+def test_a_fast_area_speed_for_the_mesh_keeps_the_step_stable(scheme, scale, speed):
+    # The balloon and fidelity speeds are stepped explicitly: the automatic step keeps a front within 0.1 mean
+    # edges per step, so a balloon of 1000 on a unit sphere of 1280 faces (1000 x its curvature), or a model in
+    # millimetres with a balloon meant for metres, runs as a slower balloon does. The seed is the cap z > 0; the
+    # balloon grows it over the rest (the unlabelled phase vanishes) and the fidelity holds it where it is.
+    V, F = icosphere(3)
+    V = V * scale
+    above = V[F].mean(axis=1)[:, 2] > 0
+    labels = (np.where(above, 0, -1) if "balloon" in speed else above).astype(np.int32)
+    out = _segrefine.refine(V, F, labels, scheme=scheme, **speed)
+    report = out["report"]
+    assert report["converged"], report["reason"]
+    assert all(np.isfinite(c["points"]).all() for c in out["curves"])
+    if "balloon" in speed:
+        assert report["time_step"] * speed["balloon"] <= 0.1 * report["mean_edge_length"] * (1 + 1e-12)
+        assert np.all(out["face_labels"] == 0), "the balloon took the whole sphere"
+    else:
+        assert np.mean(out["face_labels"] != labels) < 0.02
