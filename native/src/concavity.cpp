@@ -110,8 +110,8 @@ Vector concavity_indicator(const Vertices& V, const Faces& F, const Differential
     }
     radius /= area;
     // Flat and cylindrical parts have k_min = 0 up to rounding, and about half of their vertices round below 0;
-    // counted, they would pull the quantile to 0 wherever such parts outnumber the creases (the floor below then
-    // decides, and g saturates across a crease: the limb of the tests at twice its resolution ended at the step cap).
+    // counted, they would pull the quantile to 0 wherever such parts outnumber the creases (the floor below would
+    // decide and g saturate across a crease: the limb of the tests at twice its resolution reaches the step cap).
     const double flat = kFlatCurvature / radius;
     std::vector<double> concave;
     for (Eigen::Index v = 0; v < K.size(); ++v)
