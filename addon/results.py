@@ -54,8 +54,12 @@ def summarise(report, labels_before, labels_after, names=None, mesh="", keep_seg
         "loose_vertices": int(report.get("loose_vertices", 0)), "keep_segments": bool(keep_segments),
         "vanishing_depth": float(report.get("search", {}).get("vanishing_depth", 0.0)),
     }
+    # The unlabelled rest (-1) is no segment: the balloon growing the segments over all of it is what it is for.
     for kind in TOPOLOGY_EVENTS:
-        summary[kind] = named(e["label"] for e in report.get("events", ()) if e.get("kind") == kind)
+        summary[kind] = named(e["label"] for e in report.get("events", ())
+                              if e.get("kind") == kind and e.get("label", 0) >= 0)
+    summary["unlabelled_taken"] = any(e.get("kind") == "vanished" and e.get("label", 0) < 0
+                                      for e in report.get("events", ()))
     # A region the growing balloon was to grow into the unlabelled rest vanished instead.
     summary["balloon_too_weak"] = bool(balloon > 0 and summary["vanished"] and min(labels_before, default=0) < 0)
     summary["warnings"] = _warnings(summary)
@@ -88,6 +92,8 @@ def rows(summary):
         out.append(("Flow \u203a Keep All keeps every segment", 'INFO'))
     if summary.get("balloon_too_weak"):
         out.append(("Raise Balloon: it grows a region only where the boundary bends less than Balloon", 'INFO'))
+    if summary.get("unlabelled_taken"):
+        out.append(("The segments took all of the unlabelled region", 'NONE'))
     out.append(("Boundary: %.4g \u2192 %.4g" % (summary["length_before"], summary["length_after"]), 'NONE'))
     out.append(("%s, %.3g s" % (summary["ended"], summary["seconds"]),
                 'CHECKMARK' if summary["converged"] else 'ERROR'))
@@ -107,6 +113,8 @@ def line(name, summary):
     for kind in TOPOLOGY_EVENTS:
         if summary[kind]:
             parts.append("segment%s %s %s" % ("s" if len(summary[kind]) > 1 else "", " ".join(summary[kind]), kind))
+    if summary.get("unlabelled_taken"):
+        parts.append("unlabelled region taken")
     parts.append("segments %d -> %d" % (summary["segments_before"], summary["segments_after"]))
     parts.append("length %.4g -> %.4g" % (summary["length_before"], summary["length_after"]))
     parts.append("%.2f s" % summary["seconds"])

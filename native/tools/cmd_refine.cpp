@@ -99,6 +99,11 @@ int run_refine(int argc, char** argv) {
             << r.seconds_precompute + r.seconds_flow + r.seconds_output << " s\n";
   // What changed beyond the boundaries' shape, where a user reading the terminal sees it.
   for (const auto& e : r.events) {
+    // The unlabelled rest (-1) is no segment: a balloon growing the segments over all of it is what it is for.
+    if (e.label < 0) {
+      if (e.kind == "vanished") std::cerr << "segrefine: the segments took all of the unlabelled region\n";
+      continue;
+    }
     std::cerr << "segrefine: segment " << e.label << " " << e.kind;
     if (e.kind == "split") std::cerr << " into " << e.components_after << " parts";
     if (e.kind == "vanished" && r.vanishing_depth > 0)

@@ -81,3 +81,22 @@ def test_a_seed_the_balloon_cannot_grow_says_so(addon, scene, balloon):
     assert summary["balloon_too_weak"] == (balloon > 0)
     assert (addon.results.BALLOON_ADVICE in summary["warnings"]) == (balloon > 0)
     assert any(text.startswith("Raise Balloon") for text, _ in addon.results.rows(summary)) == (balloon > 0)
+
+
+def test_a_model_in_millimetres_grows_under_a_balloon_of_one(addon, scene):
+    # The balloon is in inverse world units: on a sphere of radius 1000 (a model in millimetres) a balloon of 1 is
+    # 1000 times its curvature, so the front crosses the sphere within a few steps of its automatic time step. The
+    # run ends with the seed grown over the whole sphere, not in "the level-set flow diverged".
+    obj = sphere_object(subdivisions=3, radius=1000.0)
+    seed = np.where(polygon_centres(obj)[:, 2] > 0, 0, -1).astype(np.int32)
+    obj.data.attributes.new("seed", 'INT', 'FACE').data.foreach_set("value", seed)
+    settings = scene.segrefine
+    settings.segmentation_source, settings.attribute_name = 'ATTRIBUTE', "seed"
+    settings.balloon = 1.0
+    assert bpy.ops.segrefine.refine() == {'FINISHED'}
+    summary = addon.outputs.last_results(obj)
+    # The unlabelled rest is no segment: its going is what the balloon is for, said once and not as a loss.
+    assert summary["converged"] and summary["vanished"] == [] and summary["unlabelled_taken"]
+    assert not summary["warnings"] and not summary["balloon_too_weak"]
+    assert ("The segments took all of the unlabelled region", 'NONE') in addon.results.rows(summary)
+    assert "unlabelled region taken" in addon.results.line(obj.name, summary)

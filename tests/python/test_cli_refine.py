@@ -60,6 +60,19 @@ def test_colour_criterion_from_a_region(problem):
     assert np.all(labels[centroids < 2.35] == -1)
 
 
+def test_a_balloon_over_all_of_the_unlabelled_region_says_so_once(problem):
+    # The region grows over the whole dumbbell: the unlabelled rest going is what the balloon is for, not a segment
+    # that vanished (no "segment -1", no advice to keep segments).
+    d, V, F = problem
+    upper = np.flatnonzero(V[F].mean(axis=1)[:, 2] > 2.5)
+    (d / "region.txt").write_text(" ".join(map(str, upper)))
+    result = run("refine", d / "m.off", "--region", d / "region.txt", "--balloon", "20", "--out-labels",
+                 d / "out.seg")
+    assert result.returncode == 0, result.stderr
+    assert np.all(np.loadtxt(d / "out.seg", dtype=int) == 0)
+    assert result.stderr.splitlines() == ["segrefine: the segments took all of the unlabelled region"]
+
+
 @pytest.mark.parametrize("content, reason", [
     ("0.5 0.5\n", "c.txt:1: expected three numbers 'r g b'"),
     ("0.5 0.5 nan\n", "c.txt:1: colour values must lie in [0, 1]"),
