@@ -9,9 +9,6 @@
 namespace segrefine {
 namespace {
 
-// A curvature radius a million times the mesh's average radius is rounding of the fits, not concavity.
-constexpr double kFlatCurvature = 1e-6;
-
 // True when face f traverses edge a->b in this direction.
 bool traverses(const Faces& F, int f, int a, int b) {
   for (int k = 0; k < 3; ++k)
@@ -97,11 +94,13 @@ Vector concavity_indicator(const Vertices& V, const Faces& F, const Differential
     double area = 0, radius = 0;
     Vec3 centre = Vec3::Zero();
     std::vector<double> face_area(F.rows());
+    Vector vertex_area = Vector::Zero(K.size());
     for (Eigen::Index f = 0; f < F.rows(); ++f) {
       const Vec3 a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
       face_area[f] = 0.5 * (b - a).cross(c - a).norm();
       area += face_area[f];
       centre += face_area[f] * (a + b + c) / 3;
+      for (int k = 0; k < 3; ++k) vertex_area(F(f, k)) += face_area[f] / 3;
     }
     centre /= area;
     for (Eigen::Index f = 0; f < F.rows(); ++f) {
@@ -109,20 +108,26 @@ Vector concavity_indicator(const Vertices& V, const Faces& F, const Differential
       radius += face_area[f] * ((a + b + c) / 3 - centre).norm();
     }
     radius /= area;
-    // Flat and cylindrical parts have k_min = 0 up to rounding, and about half of their vertices round below 0;
-    // counted, they would pull the quantile to 0 wherever such parts outnumber the creases (the floor below would
-    // decide and g saturate across a crease: the limb of the tests at twice its resolution reaches the step cap).
-    const double flat = kFlatCurvature / radius;
-    std::vector<double> concave;
+    // The median of |K| weighted by the concavity itself (|K| dA): half of the mesh's concavity lies at a smaller
+    // |K|. Vertices of flat or cylindrical parts, concave only by rounding or by the noise of coordinates stored in
+    // single precision, weigh nothing; counted by number, as a quantile of vertices counts them, they pull gamma to
+    // the floor wherever such parts outnumber a crease's vertices, and g saturates across the crease
+    // (docs/design.md).
+    std::vector<std::pair<double, double>> concave;  // (|K|, |K| dA)
+    double total = 0;
     for (Eigen::Index v = 0; v < K.size(); ++v)
-      if (-K(v) > flat) concave.push_back(-K(v));
-    double quantile = 0;
-    if (!concave.empty()) {
-      const size_t q = static_cast<size_t>(0.9 * (concave.size() - 1));
-      std::nth_element(concave.begin(), concave.begin() + q, concave.end());
-      quantile = concave[q];
+      if (K(v) < 0) {
+        concave.emplace_back(-K(v), -K(v) * vertex_area(v));
+        total += concave.back().second;
+      }
+    std::sort(concave.begin(), concave.end());
+    double median = 0, below = 0;
+    for (const auto& [k, weight] : concave) {
+      below += weight;
+      median = k;
+      if (below >= 0.5 * total) break;
     }
-    gamma = std::max(quantile, 1.0 / radius);
+    gamma = std::max(median, 1.0 / radius);
   }
   if (gamma_used) *gamma_used = gamma;
   Vector g(K.size());

@@ -47,9 +47,9 @@ TEST(Concavity, CreaseBetweenCylindersIsConcave) {
     }
     if (z > 0.5) g_far = std::max(g_far, 1 - g(v));
   }
-  // The crease ring is the tube's only concave part, so the automatic gamma (the 90th percentile of its |K|) is
-  // the crease's curvature: g is 1/2 there, and lower only with a smaller gamma.
-  EXPECT_NEAR(g_crease, 0.5, 1e-6);
+  // The crease ring and its smoothed flanks are the tube's only concave part: half of that concavity lies below the
+  // automatic gamma, so the crease itself, where |K| is largest, has g below 1/2 (lower with a smaller gamma).
+  EXPECT_LT(g_crease, 0.5);
   EXPECT_NEAR(g_crease, g.minCoeff(), 1e-12);
   ConcavityOptions sharper;
   sharper.gamma = 0.5 * -K.minCoeff();
@@ -67,17 +67,23 @@ TEST(Concavity, ScaleFreeAutomaticGamma) {
   EXPECT_LT((g - g_scaled).cwiseAbs().maxCoeff(), 1e-9);
 }
 
-// A cylinder's k_min is zero up to rounding, so about half its vertices come out concave by 1e-15. Those must not
-// count as concave, or the automatic gamma would depend on how much flat or cylindrical surface the mesh has (and
-// so on its resolution: a crease's curvature grows as 1/h while the rounding stays).
+// A cylinder's k_min is zero up to rounding (1e-15), or up to the noise of coordinates a modeller stored in single
+// precision (1e-7 of the size), so about half its vertices come out concave.
+// They must weigh nothing, or the automatic gamma would depend on how much flat or cylindrical surface the mesh
+// has (and so on its resolution: a crease's curvature grows as 1/h while the noise stays).
 TEST(Concavity, AutomaticGammaIgnoresTheFlatPartsAroundACrease) {
-  double gamma_short = 0, gamma_long = 0;
+  double gamma_short = 0, gamma_long = 0, gamma_noisy = 0;
   for (double length : {2.5, 10.0}) {
     const auto m = stepped_tube(length);
     const auto ops = build_operators(m.V, m.F);
     concavity_indicator(m.V, m.F, ops, {}, length == 2.5 ? &gamma_short : &gamma_long);
   }
+  auto noisy = stepped_tube(10.0);
+  for (Eigen::Index v = 0; v < noisy.V.rows(); ++v)  // a deterministic 1e-7 jitter, as float32 storage leaves
+    for (int c = 0; c < 3; ++c) noisy.V(v, c) += 1e-7 * std::sin(12.9898 * v + 78.233 * c);
+  concavity_indicator(noisy.V, noisy.F, build_operators(noisy.V, noisy.F), {}, &gamma_noisy);
   EXPECT_NEAR(gamma_long, gamma_short, 1e-6 * gamma_short);
+  EXPECT_NEAR(gamma_noisy, gamma_short, 1e-3 * gamma_short);
 }
 
 TEST(Concavity, NonOrientableMeshIsAClearError) {

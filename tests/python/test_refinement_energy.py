@@ -32,10 +32,14 @@ def test_limb_boundary_finds_the_crease_from_either_side(limb_mesh, side, rings)
 
 
 @pytest.mark.parametrize("side", [-1, 1])
-def test_the_limb_at_twice_the_resolution_finds_its_crease(side):
+@pytest.mark.parametrize("jitter", [0.0, 1e-7])
+def test_the_limb_at_twice_the_resolution_finds_its_crease(side, jitter):
     # The same shape and start, 4 of the finer profile edges off: the crease is found as on the coarse mesh, in
-    # about as many steps (the automatic gamma follows the crease's curvature, which grows as 1/h).
+    # about as many steps (the automatic gamma follows the crease's curvature, which grows as 1/h), also with the
+    # coordinates' noise of single-precision storage (Blender's), which makes the cylinder's vertices concave by a
+    # hair.
     V, F, crease, h = limb(samples=520, around=192)
+    V = V + jitter * np.random.default_rng(0).standard_normal(V.shape)
     out = _segrefine.refine(V, F, ring_labels(V, F, crease + side * 4 * h))
     report = out["report"]
     assert report["converged"], report["reason"]

@@ -23,10 +23,10 @@ struct ConcavityOptions {
 };
 
 // g = 1 / (1 + (|K| / gamma)^n) with K = min(k_min, 0) (convex regions do not attract).
-// Automatic gamma (scale-free: a uniformly scaled mesh gives the same g): the 90th percentile of |K| over concave
-// vertices (a curvature of rounding size on a flat or cylindrical part is not concave), but at least
-// 1 / (average radius of the mesh), so a shape without creases is not attracted by its own noise. `gamma_used`
-// receives the value.
+// Automatic gamma (scale-free: a uniformly scaled mesh gives the same g): the median of |K| over the concave
+// vertices weighted by |K| dA (half of the mesh's concavity lies below it; near-flat vertices weigh nothing), but
+// at least 1 / (average radius of the mesh), so a shape without creases is not attracted by its own noise.
+// `gamma_used` receives the value.
 Vector concavity_indicator(const Vertices& V, const Faces& F, const DifferentialOperators& ops,
                            const ConcavityOptions& options, double* gamma_used = nullptr);
 
