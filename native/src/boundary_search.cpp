@@ -6,6 +6,7 @@
 #include <map>
 #include <queue>
 
+#include "segrefine/face_links.h"
 #include "segrefine/max_flow.h"
 
 namespace segrefine {
@@ -94,16 +95,6 @@ Areas areas_of(const Vertices& V, const Faces& F, const MeshTopology& t, const I
   }
   for (const auto& [label, area] : a.label) a.mesh += area;
   return a;
-}
-
-// The length term of J per edge: |e| times g averaged over its ends.
-Vector edge_costs(const Vertices& V, const MeshTopology& t, const Vector& g) {
-  Vector cost(t.edges.rows());
-  for (Eigen::Index e = 0; e < t.edges.rows(); ++e) {
-    const int u = t.edges(e, 0), v = t.edges(e, 1);
-    cost(e) = (V.row(u) - V.row(v)).norm() * 0.5 * (g(u) + g(v));
-  }
-  return cost;
 }
 
 // The labelled boundaries of the input (label pairs, smaller first) and the vertices on each.
@@ -195,17 +186,26 @@ std::vector<Tube> build_tubes(const Vertices& V, const Faces& F, const MeshTopol
 // Swap moves: each tube's two labels exchange faces by a minimum cut, until no face changes; every move lowers J.
 class SwapMoves {
  public:
-  SwapMoves(const MeshTopology& t, const IntVector& input, const Vector& face_area, const Vector& edge_cost,
-            const std::vector<Tube>& tubes)
-      : t_(t),
+  SwapMoves(const Vertices& V, const Faces& F, const MeshTopology& t, const IntVector& input, const Vector& face_area,
+            const Vector& g, double h, const std::vector<Tube>& tubes)
+      : V_(V),
+        F_(F),
+        t_(t),
         input_(input),
         face_area_(face_area),
-        edge_cost_(edge_cost),
+        g_(g),
+        h_(h),
         tubes_(tubes),
         node_(t.num_faces, -1),
         changed_by_(t.num_faces, -1),
         changed_at_(t.num_faces, -1),
-        solved_at_(tubes.size(), -1) {}
+        solved_at_(tubes.size(), -1),
+        view_at_(t.num_faces, -1),
+        view_size_(t.num_faces, 0) {
+    size_t faces = 0;  // a face has 12 links where 6 faces meet at each corner; the faces next to tubes add a few
+    for (const Tube& tube : tubes) faces += tube.faces.size();
+    views_.reserve(13 * faces);
+  }
 
   // Sweeps over the tubes until none changes a face (at most kMaxSearchSweeps); returns the sweeps made.
   int run(IntVector& labels) {
@@ -237,8 +237,42 @@ class SwapMoves {
     return false;
   }
 
-  // The minimum cut of tube k's faces still labelled a or b: links across interior edges, the faces next to the
-  // tube as terminals, and the fidelity to the input labels. Returns the faces that changed label.
+  // g where a cut between faces f and q passes: the mean over the corners they share.
+  double g_between(int f, int q) const {
+    double sum = 0;
+    int shared = 0;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        if (F_(f, i) == F_(q, j)) {
+          sum += g_(F_(f, i));
+          ++shared;
+        }
+    return sum / shared;
+  }
+
+  // Face f's links as seen from f (at views_[view_at_[f]], view_size_[f] of them), computed once per search: tubes
+  // overlap at junctions, and sweeps repeat. Returns where they start.
+  long view(int f) {
+    if (view_at_[f] < 0) {
+      face_links(V_, F_, t_, f, h_, scratch_);
+      view_at_[f] = static_cast<long>(views_.size());
+      views_.insert(views_.end(), scratch_.begin(), scratch_.end());
+      view_size_[f] = static_cast<int>(scratch_.size());
+    }
+    return view_at_[f];
+  }
+
+  // The share of f in q's view (ordered by face).
+  double share_of(int q, int f) {
+    const long at = view(q);  // before views_.data(): computing q's view may move views_
+    const FaceLink* begin = views_.data() + at;
+    const FaceLink* end = begin + view_size_[q];
+    const FaceLink* it = std::lower_bound(begin, end, f, [](const FaceLink& l, int x) { return l.face < x; });
+    return it != end && it->face == f ? it->weight : 0.0;
+  }
+
+  // The minimum cut of tube k's faces still labelled a or b: Crofton links between faces sharing a vertex, the
+  // faces next to the tube as terminals, and the fidelity to the input labels. Returns the faces that changed label.
   int solve(size_t k, IntVector& labels) {
     const Tube& tube = tubes_[k];
     std::vector<int> faces;
@@ -247,19 +281,27 @@ class SwapMoves {
         node_[f] = static_cast<int>(faces.size());
         faces.push_back(f);
       }
-    MinCut cut(static_cast<int>(faces.size()));
+    size_t ends = 0;  // each link inside the tube is seen from both of its faces
+    for (int f : faces) {
+      view(f);
+      ends += view_size_[f];
+    }
+    MinCut cut(static_cast<int>(faces.size()), ends / 2);
     for (size_t i = 0; i < faces.size(); ++i) {
       const int f = faces[i], n = static_cast<int>(i);
-      for (int c = 0; c < 3; ++c) {
-        const int e = t_.face_edges(f, c);
-        const int other = t_.edge_faces(e, 0) == f ? t_.edge_faces(e, 1) : t_.edge_faces(e, 0);
-        if (other < 0) continue;
-        if (node_[other] >= 0) {
-          if (other > f) cut.add_link(n, node_[other], edge_cost_(e));
-        } else if (labels(other) == tube.a) {
-          cut.add_source(n, edge_cost_(e));
-        } else if (labels(other) == tube.b) {
-          cut.add_sink(n, edge_cost_(e));
+      const long mine = view(f);
+      for (int j = 0; j < view_size_[f]; ++j) {
+        const int q = views_[mine + j].face, other = node_[q];
+        if (other >= 0 && q < f) continue;                                      // added from q's side
+        if (other < 0 && labels(q) != tube.a && labels(q) != tube.b) continue;  // paid whatever f's label
+        const double their_share = share_of(q, f);                              // may grow views_: index it again below
+        const double cost = 0.5 * h_ * (views_[mine + j].weight + their_share) * g_between(f, q);
+        if (other >= 0) {
+          cut.add_link(n, other, cost);
+        } else if (labels(q) == tube.a) {
+          cut.add_source(n, cost);
+        } else {
+          cut.add_sink(n, cost);
         }
       }
       if (input_(f) == tube.a) cut.add_source(n, tube.lambda * face_area_(f));
@@ -282,13 +324,19 @@ class SwapMoves {
     return changed;
   }
 
+  const Vertices& V_;
+  const Faces& F_;
   const MeshTopology& t_;
   const IntVector& input_;
   const Vector& face_area_;
-  const Vector& edge_cost_;
+  const Vector& g_;
+  const double h_;  // the unit of the links' weights
   const std::vector<Tube>& tubes_;
   std::vector<int> node_, changed_by_;
   std::vector<long> changed_at_, solved_at_;
+  std::vector<FaceLink> views_, scratch_;
+  std::vector<long> view_at_;
+  std::vector<int> view_size_;
   long clock_ = 0;
 };
 
@@ -302,11 +350,10 @@ SearchResult search_boundaries(const Vertices& V, const Faces& F, const MeshTopo
   result.face_labels = face_labels;
   if (options.width == 0) return result;
   const Areas area = areas_of(V, F, t, face_labels);
-  const std::vector<Tube> tubes =
-      build_tubes(V, F, t, face_labels, area, mean_edge_length(V, t), options, confine_flow, result);
+  const double h = mean_edge_length(V, t);
+  const std::vector<Tube> tubes = build_tubes(V, F, t, face_labels, area, h, options, confine_flow, result);
   result.tubes = static_cast<int>(tubes.size());
-  const Vector edge_cost = edge_costs(V, t, g);
-  result.sweeps = SwapMoves(t, face_labels, area.face, edge_cost, tubes).run(result.face_labels);
+  result.sweeps = SwapMoves(V, F, t, face_labels, area.face, g, h, tubes).run(result.face_labels);
   return result;
 }
 

@@ -5,9 +5,17 @@
 
 namespace segrefine {
 
-MinCut::MinCut(int nodes) : nodes_(nodes), source_(nodes, 0.0), sink_(nodes, 0.0) {}
+MinCut::MinCut(int nodes, size_t links) : nodes_(nodes), source_(nodes, 0.0), sink_(nodes, 0.0) {
+  head_.reserve(2 * links);
+  residual_.reserve(2 * links);
+}
 
-void MinCut::add_link(int a, int b, double c) { links_.push_back({a, b, c}); }
+void MinCut::add_link(int a, int b, double c) {
+  head_.push_back(b);
+  head_.push_back(a);
+  residual_.push_back(c);
+  residual_.push_back(c);
+}
 
 // Grows node's tree by one layer; returns true with the arc of an s-t path's bridge (from the S tree to the T
 // tree) when it meets the other tree.
@@ -146,18 +154,10 @@ void MinCut::adopt() {
 }
 
 double MinCut::solve() {
-  // Arcs grouped by tail (counting sort), capacities from the links.
-  const size_t arcs = 2 * links_.size();
-  head_.resize(arcs);
-  residual_.resize(arcs);
+  // Arcs grouped by tail (counting sort); arc 2k + 1's head is arc 2k's tail.
+  const size_t arcs = head_.size();
   first_.assign(nodes_ + 1, 0);
-  for (size_t l = 0; l < links_.size(); ++l) {
-    head_[2 * l] = links_[l].b;
-    head_[2 * l + 1] = links_[l].a;
-    residual_[2 * l] = residual_[2 * l + 1] = links_[l].c;
-    ++first_[links_[l].a + 1];
-    ++first_[links_[l].b + 1];
-  }
+  for (size_t arc = 0; arc < arcs; ++arc) ++first_[head_[arc ^ 1] + 1];
   for (int v = 0; v < nodes_; ++v) first_[v + 1] += first_[v];
   order_.resize(arcs);
   std::vector<int> fill(first_.begin(), first_.end() - 1);

@@ -83,6 +83,20 @@ def test_great_circle_of_a_sphere_stays_where_it_is():
     assert np.abs(z).max() < mean_edge_length(V, F), "within one ring"
 
 
+@pytest.mark.parametrize("z", [0.5, 0.7])
+def test_a_cap_of_a_sphere_stays_where_it_is(z):
+    # A latitude circle's geodesic curvature (0.58 at z = 0.5, 0.98 at 0.7) is below the fidelity's lambda (1.13 and
+    # 1.46 for these caps), so the energy holds the cap. The icosphere's rings of edges around its valence-5 vertices
+    # run along latitudes near the poles: a search measuring length along edges found those staircases cheaper and
+    # moved the caps 11-14 edges toward the pole (docs/design.md, "Refinement energy").
+    V, F = icosphere(5)
+    out = _segrefine.refine(V, F, ring_labels(V, F, z))
+    assert out["report"]["converged"]
+    P = np.vstack([c["points"] for c in out["curves"]])
+    latitude = np.arcsin(P[:, 2] / np.linalg.norm(P, axis=1))
+    assert np.abs(latitude - np.arcsin(z)).max() < mean_edge_length(V, F), "within one ring"
+
+
 def test_a_thin_band_vanishes_only_below_the_vanishing_depth():
     # A band 0.15 deep around a unit sphere's equator (4 mean edges, under 0.06 sqrt(4 pi) = 0.21): removing it
     # saves a whole circle of length for less area than the fidelity asks, so by default it vanishes. With

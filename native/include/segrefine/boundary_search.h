@@ -1,10 +1,12 @@
 // The global step of the refinement energy (docs/design.md, "Refinement energy"): every boundary between two
 // labelled segments is moved to the minimum of
-//   J(S) = sum over boundary edges of |e| g_e  +  lambda * area(S xor S0)
+//   J(S) = integral of g along the boundary  +  lambda * area(S xor S0)
 // among the segmentations S that differ from the input S0 only inside the search tube around that boundary, by a
-// minimum cut of the tube's faces. It looks on both sides of the boundary at once, so a boundary placed a few rings
-// into a limb finds the crease at its root as well as one placed on the body. The level-set flow then polishes the
-// result through faces under the same energy and the same tube (FlowOptions::fidelity, FlowOptions::free_vertices).
+// minimum cut of the tube's faces whose links measure the boundary's length whatever its direction (face_links.h;
+// g where a link is cut: the mean over the corners its two faces share). It looks on both sides of the boundary at
+// once, so a boundary placed a few rings into a limb finds the crease at its root as well as one placed on the body.
+// The level-set flow then polishes the result through faces under the same energy and the same tube
+// (FlowOptions::fidelity, FlowOptions::free_vertices).
 #pragma once
 
 #include <optional>

@@ -5,6 +5,7 @@
 // flows (Dinic) need a phase per BFS level: docs/design.md, "Refinement energy".
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
 namespace segrefine {
@@ -12,7 +13,8 @@ namespace segrefine {
 // A graph of `nodes` nodes plus the two terminals (source and sink). Capacities are non-negative.
 class MinCut {
  public:
-  explicit MinCut(int nodes);
+  // `links`: how many add_link calls to reserve room for (a hint).
+  explicit MinCut(int nodes, size_t links = 0);
   // An undirected link of capacity c between nodes a and b (c each way).
   void add_link(int a, int b, double c);
   // Cost c of putting node a on the sink side (add_source) or on the source side (add_sink).
@@ -25,10 +27,6 @@ class MinCut {
 
  private:
   static constexpr int kFree = -1, kTerminal = -2, kOrphan = -3;
-  struct Link {
-    int a, b;
-    double c;
-  };
   int head(int arc) const { return head_[arc]; }
   bool grow(int node, int& bridge);
   double augment(int bridge);
@@ -39,7 +37,6 @@ class MinCut {
   int nodes_;
   std::vector<double> source_, sink_;
   std::vector<double> terminal_;  // > 0: residual capacity from the source; < 0: to the sink
-  std::vector<Link> links_;
   // Arcs in pairs (2k and 2k + 1 are each other's reverse), grouped by tail: arcs of node v are
   // order_[first_[v]] .. order_[first_[v + 1] - 1].
   std::vector<int> head_, first_, order_;
