@@ -19,9 +19,29 @@ Vec3 centroid(const Vertices& V, const Faces& F, int f) {
 void face_links(const Vertices& V, const Faces& F, const MeshTopology& t, int f, double h,
                 std::vector<FaceLink>& links) {
   links.clear();
-  for (int k = 0; k < 3; ++k)
-    for (int q : t.vertex_faces[F(f, k)])
-      if (q != f) links.push_back({q, 0.0});
+  auto across = [&](int face, int k) {  // the face across edge k of `face`, or -1
+    const int e = t.face_edges(face, k);
+    return t.edge_faces(e, 0) == face ? t.edge_faces(e, 1) : t.edge_faces(e, 0);
+  };
+  for (int k = 0; k < 3; ++k) {
+    const int v = F(f, k);
+    if (t.vertex_faces[v].size() <= kMaxFanLinks) {
+      for (int q : t.vertex_faces[v])
+        if (q != f) links.push_back({q, 0.0});
+      continue;
+    }
+    // A fan wider than that: the faces within two steps across edges that hold v, so that a fan of n faces has
+    // O(n) links, not n^2.
+    for (int i = 0; i < 3; ++i) {
+      const int n = across(f, i);
+      if (n < 0 || (F(n, 0) != v && F(n, 1) != v && F(n, 2) != v)) continue;
+      links.push_back({n, 0.0});
+      for (int j = 0; j < 3; ++j) {
+        const int q = across(n, j);
+        if (q >= 0 && q != f && (F(q, 0) == v || F(q, 1) == v || F(q, 2) == v)) links.push_back({q, 0.0});
+      }
+    }
+  }
   std::sort(links.begin(), links.end(), [](const FaceLink& x, const FaceLink& y) { return x.face < y.face; });
   links.erase(
       std::unique(links.begin(), links.end(), [](const FaceLink& x, const FaceLink& y) { return x.face == y.face; }),

@@ -65,3 +65,22 @@ TEST(FaceLinks, LinksOfANearlyDegenerateFaceStayFinite) {
     for (const FaceLink& l : links) EXPECT_TRUE(std::isfinite(l.weight) && l.weight >= 0) << f;
   }
 }
+
+TEST(FaceLinks, AWideFanHasLinearlyManyLinks) {
+  // A disc triangulated as a fan of n faces around its centre: linking every pair of faces at the centre would give
+  // each face n - 1 links, n^2 over the fan.
+  const int n = 1000;
+  test_meshes::Mesh m;
+  m.V.resize(n + 1, 3);
+  m.V.row(0) << 0, 0, 0;
+  for (int i = 0; i < n; ++i) m.V.row(i + 1) << std::cos(2 * M_PI * i / n), std::sin(2 * M_PI * i / n), 0;
+  m.F.resize(n, 3);
+  for (int i = 0; i < n; ++i) m.F.row(i) << 0, 1 + i, 1 + (i + 1) % n;
+  const MeshTopology t = build_topology(m.V, m.F);
+  std::vector<FaceLink> links;
+  for (int f = 0; f < n; ++f) {
+    face_links(m.V, m.F, t, f, 0.01, links);
+    EXPECT_LE(links.size(), 4u) << f;  // the two faces on either side across its spokes
+    for (const FaceLink& l : links) EXPECT_TRUE(std::isfinite(l.weight) && l.weight > 0) << f;
+  }
+}
