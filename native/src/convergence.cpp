@@ -68,14 +68,38 @@ ConvergenceMonitor::Motion ConvergenceMonitor::motion(const std::vector<Crossing
   return {std::max(a.max, b.max), std::max(a.mean, b.mean), std::max(a.front_mean, b.front_mean)};
 }
 
+std::vector<std::pair<int, int>> ConvergenceMonitor::band_phases(const LevelSetFlow& flow) {
+  std::vector<std::pair<int, int>> out;
+  out.reserve(flow.band_vertices().size());
+  for (int v : flow.band_vertices()) out.emplace_back(v, flow.vertex_phases()(v));
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+int ConvergenceMonitor::phase_changes(const std::vector<std::pair<int, int>>& before,
+                                      const std::vector<std::pair<int, int>>& after) {
+  int changed = 0;
+  for (size_t i = 0, j = 0; i < before.size() && j < after.size();) {
+    if (before[i].first < after[j].first) {
+      ++i;
+    } else if (after[j].first < before[i].first) {
+      ++j;
+    } else {
+      changed += before[i++].second != after[j++].second;
+    }
+  }
+  return changed;
+}
+
 ConvergenceMonitor::ConvergenceMonitor(const Vertices& V, const MeshTopology& t, const FlowOptions& options,
                                        const ZeroLevelSet& initial, double initial_energy, double mean_edge)
     : V_(V), t_(t), options_(options), mean_edge_(mean_edge), energies_{initial_energy} {
   crossings_ = crossings(initial);
-  window_.push_back({crossings_, 0.0});
+  window_.push_back({crossings_, {}, 0.0, 0, initial_energy});
 }
 
-bool ConvergenceMonitor::end_period(const ZeroLevelSet& curves, double energy, double flow_time) {
+bool ConvergenceMonitor::end_period(const ZeroLevelSet& curves, double energy, int steps, double flow_time,
+                                    const LevelSetFlow& flow) {
   const double h = mean_edge_;
   const double tolerance = options_.convergence_tolerance * h;
   // Motion is compared with the tolerance scaled by the flow time it took, relative to reinit_interval steps of
@@ -83,6 +107,7 @@ bool ConvergenceMonitor::end_period(const ZeroLevelSet& curves, double energy, d
   const double reference_time = options_.reinit_interval * h * h;
   const double scale = std::min(1.0, flow_time / reference_time);
   time_ += flow_time;
+  steps_ += steps;
   const auto now = crossings(curves);
   const Motion moved = motion(crossings_, now);
   crossings_ = now;
@@ -101,7 +126,17 @@ bool ConvergenceMonitor::end_period(const ZeroLevelSet& curves, double energy, d
   const bool full_window = time_ - oldest.time >= reference_time || window_.size() == kWindowPeriods;
   const double window_scale = std::min(1.0, (time_ - oldest.time) / reference_time);
   const bool settled_in_window = full_window && motion(oldest.crossings, now).front_mean < tolerance * window_scale;
-  window_.push_back({now, time_});
+  // The labels stay: over the window J did not fall and the vertices that changed phase are at most the tolerance
+  // times the crossings, per kWindowPeriods periods (a front moving d mean edges flips about d of its crossed
+  // edges' ends). Where faces are many edges long, reinitialisation slides crossings along them by a fraction of
+  // their length and the flow slides them back, so the crossings jitter by more than the tolerance while the
+  // labels hold. Counted per period, not per flow time: the jitter comes with each reinitialisation.
+  auto phases = band_phases(flow);
+  const bool labels_stay = full_window && !oldest.phases.empty() &&
+                           oldest.energy - energy <= kEnergyWindow * options_.convergence_tolerance * energy &&
+                           phase_changes(oldest.phases, phases) <=
+                               options_.convergence_tolerance * now.size() * window_.size() / kWindowPeriods;
+  window_.push_back({now, std::move(phases), time_, steps_, energy});
   const double decrease = energies_.back() - energy;
   // A front settling onto its stationary state moves less each period, geometrically: it is stationary too when
   // the motion still to come, extrapolated from the last two periods (m r / (1 - r), r the ratio of their
@@ -122,7 +157,7 @@ bool ConvergenceMonitor::end_period(const ZeroLevelSet& curves, double energy, d
     low = std::min(low, energies_[k]);
     high = std::max(high, energies_[k]);
   }
-  const bool quiet = moved.max < tolerance * scale || settled_in_window ||
+  const bool quiet = moved.max < tolerance * scale || settled_in_window || labels_stay ||
                      (periods >= 2 && moved.mean < tolerance * scale &&
                       high - low <= kEnergyWindow * options_.convergence_tolerance * energy) ||
                      settling(moved.max, previous_motion_, tolerance) ||
