@@ -121,14 +121,53 @@ Solution solve_any(const LocalPoints& p, const LocalFit& frame, double max_condi
                                 : solve<D, Eigen::Dynamic>(p, frame, max_condition, weights);
 }
 
-// The centre v, then its 1-ring, then the rest of its 2-ring (first-seen order).
-void two_ring(const MeshTopology& t, int v, std::vector<int>& ring) {
+// Points of a 2-ring support at most, and the valence beyond which a neighbour's own neighbours are not gathered. A
+// neighbour at the centre of a wide fan (a disc triangulated around one vertex) would put the whole fan into the
+// 2-ring of each of its rim vertices: thousands of points, no longer local, and O(n^2) work over the fan (a fan of
+// 5000 faces took 11 s to fit). PSB meshes' 2-rings have at most 57 points, their widest fan 47 faces.
+constexpr size_t kMaxTwoRing = 64;
+
+// Marks of the vertices already in a ring being built, by stamp: no clearing per vertex.
+struct RingMarks {
+  std::vector<int> stamp;
+  int current = 0;
+};
+
+// The centre v, then its 1-ring, then the rest of its 2-ring (first-seen order) through the neighbours of valence
+// up to kMaxTwoRing; beyond kMaxTwoRing points, the centre and the kMaxTwoRing - 1 others nearest to it (ties by
+// index), in that order.
+void two_ring(const Vertices& V, const MeshTopology& t, int v, RingMarks& marks, std::vector<int>& ring,
+              std::vector<std::pair<double, int>>& by_distance) {
+  if (marks.stamp.size() != static_cast<size_t>(t.num_vertices)) marks.stamp.assign(t.num_vertices, 0);
+  const int stamp = ++marks.current;
   ring.assign(1, v);
-  ring.insert(ring.end(), t.vertex_neighbors[v].begin(), t.vertex_neighbors[v].end());
+  marks.stamp[v] = stamp;
+  for (int w : t.vertex_neighbors[v]) {
+    ring.push_back(w);
+    marks.stamp[w] = stamp;
+  }
   const size_t first = ring.size();
-  for (size_t i = 1; i < first; ++i)
+  for (size_t i = 1; i < first; ++i) {
+    if (t.vertex_neighbors[ring[i]].size() > kMaxTwoRing) continue;
     for (int w : t.vertex_neighbors[ring[i]])
-      if (std::find(ring.begin(), ring.end(), w) == ring.end()) ring.push_back(w);
+      if (marks.stamp[w] != stamp) {
+        marks.stamp[w] = stamp;
+        ring.push_back(w);
+      }
+  }
+  if (ring.size() <= kMaxTwoRing) return;
+  const Vec3 centre = V.row(v);
+  by_distance.clear();
+  for (size_t i = 1; i < ring.size(); ++i)
+    by_distance.emplace_back((Vec3(V.row(ring[i])) - centre).squaredNorm(), ring[i]);
+  std::nth_element(by_distance.begin(), by_distance.begin() + (kMaxTwoRing - 2), by_distance.end());
+  const std::pair<double, int> last = by_distance[kMaxTwoRing - 2];
+  size_t kept = 1;
+  for (size_t i = 1; i < ring.size(); ++i) {
+    const std::pair<double, int> key((Vec3(V.row(ring[i])) - centre).squaredNorm(), ring[i]);
+    if (!(last < key)) ring[kept++] = ring[i];
+  }
+  ring.resize(kept);
 }
 
 void one_ring(const MeshTopology& t, int v, std::vector<int>& ring) {
@@ -167,6 +206,8 @@ void principal_curvatures(const Eigen::Matrix<double, 6, 1>& w, LocalFit& fit) {
 // Scratch of the fits, reused across vertices: no allocation per vertex once the largest support has been seen.
 struct FitScratch {
   std::vector<int> ring1, ring2;
+  RingMarks marks;
+  std::vector<std::pair<double, int>> by_distance;
   LocalPoints points;
   std::vector<double> weights;  // 3 by #support, column-major
 };
@@ -189,7 +230,7 @@ const std::vector<int>& fit_vertex(const Vertices& V, const MeshTopology& t, int
                                   {&s.ring2, false, FitKind::LinearTwoRing}};
   std::vector<double>* weights = with_weights ? &s.weights : nullptr;
   for (const auto& c : candidates) {
-    if (c.support == &s.ring2 && s.ring2.empty()) two_ring(t, v, s.ring2);
+    if (c.support == &s.ring2 && s.ring2.empty()) two_ring(V, t, v, s.marks, s.ring2, s.by_distance);
     local_points(V, *c.support, fit, s.points);
     const Solution solution = c.quadratic ? solve_any<6>(s.points, fit, options.max_condition, weights)
                                           : solve_any<3>(s.points, fit, options.max_condition, weights);
@@ -218,15 +259,17 @@ std::vector<Vec3> vertex_normals(const Vertices& V, const Faces& F, const MeshTo
   return normals;
 }
 
-size_t expected_support_total(const MeshTopology& topology) {
+size_t expected_support_total(const Vertices& V, const MeshTopology& topology) {
   size_t total = 0;
   std::vector<int> ring;
+  RingMarks marks;
+  std::vector<std::pair<double, int>> by_distance;
   for (int v = 0; v < topology.num_vertices; ++v) {
     const size_t ring1 = topology.vertex_neighbors[v].size() + 1;
     if (ring1 >= 6 && !topology.is_boundary_vertex[v]) {
       total += ring1;
     } else {
-      two_ring(topology, v, ring);
+      two_ring(V, topology, v, marks, ring, by_distance);
       total += ring.size();
     }
   }
@@ -239,7 +282,7 @@ LocalFits local_fits(const Vertices& V, const MeshTopology& topology, const std:
   std::vector<LocalFit> fits(n);
   auto supports = std::make_shared<Adjacency>();
   supports->offsets.reserve(n + 1);
-  supports->indices.reserve(expected_support_total(topology));
+  supports->indices.reserve(expected_support_total(V, topology));
   FitScratch scratch;
   for (int v = 0; v < n; ++v) {
     LocalFit& fit = fits[v];

@@ -61,7 +61,7 @@ DifferentialOperators build_operators(const Vertices& V, const Faces& F, const F
   }
   const int n = ops.topology.num_vertices;
   // Reserved once from the supports' expected size: filling never reallocates in the common case.
-  const auto entries = static_cast<Eigen::Index>(3 * expected_support_total(ops.topology));
+  const auto entries = static_cast<Eigen::Index>(3 * expected_support_total(V, ops.topology));
   if (which.gradient) {
     ops.gradient.resize(3 * n, n);
     ops.gradient.reserve(entries);

@@ -148,3 +148,33 @@ TEST(LocalFit, SupportsSurviveCopies) {
     EXPECT_EQ(copy[v].support.front(), static_cast<int>(v));
   }
 }
+
+// A cone triangulated as a fan of n faces around its apex, inside two rings of quads split in two: a rim vertex's
+// 1-ring is ill-conditioned for a quadratic (its points nearly on a line, and the apex), and its 2-ring through the
+// apex would be the whole rim: a quadratic fitted over the whole cone, in O(n^2) over the fan. Every fit but the
+// apex's (its own 1-ring) stays local: at most 64 points, none across the cone.
+TEST(LocalFit, FitsNextToAWideFanStayLocal) {
+  const int n = 3000;
+  const double radii[] = {1.0, 1.05, 1.1};
+  test_meshes::Mesh m;
+  m.V.resize(1 + 3 * n, 3);
+  m.V.row(0) << 0, 0, 0.5;
+  for (int r = 0; r < 3; ++r)
+    for (int i = 0; i < n; ++i)
+      m.V.row(1 + r * n + i) << radii[r] * std::cos(2 * M_PI * i / n), radii[r] * std::sin(2 * M_PI * i / n), 0;
+  auto at = [&](int r, int i) { return 1 + r * n + (i % n); };
+  m.F.resize(n + 4 * n, 3);
+  int f = 0;
+  for (int i = 0; i < n; ++i) m.F.row(f++) << 0, at(0, i), at(0, i + 1);
+  for (int r = 0; r < 2; ++r)
+    for (int i = 0; i < n; ++i) {
+      m.F.row(f++) << at(r, i), at(r + 1, i), at(r + 1, i + 1);
+      m.F.row(f++) << at(r, i), at(r + 1, i + 1), at(r, i + 1);
+    }
+  const DifferentialOperators ops = build_operators(m.V, m.F, {}, OperatorOptions{false, false});
+  for (int v = 1; v < static_cast<int>(m.V.rows()); ++v) {
+    const LocalFit& fit = ops.fits[v];
+    EXPECT_LE(fit.support.size(), 64u) << v;
+    for (int w : fit.support) EXPECT_LT((m.V.row(w) - m.V.row(v)).norm(), 1.2) << v;  // the apex is at 1.12
+  }
+}

@@ -66,6 +66,6 @@ LocalFits local_fits(const Vertices& V, const MeshTopology& topology, const std:
 
 // Total support size of local_fits, to reserve storage: an upper bound unless an interior vertex with at least 6
 // points in its 1-ring has an ill-conditioned quadratic fit there.
-size_t expected_support_total(const MeshTopology& topology);
+size_t expected_support_total(const Vertices& V, const MeshTopology& topology);
 
 }  // namespace segrefine
