@@ -1,5 +1,6 @@
 """Speed and memory of the refinement engine (`_segrefine.refine`): per-step cost against band size, total time and
-peak memory from 5K to 1M vertices, step / bare-product ratio, band-versus-mesh scaling, and a PSB mesh.
+peak memory from 5K to 1M vertices, step / bare-product ratio, band-versus-mesh scaling, a PSB mesh, and fans (a
+vertex of high valence).
 
     nice /usr/bin/python3 bench/refine_speed.py [--build build] [--out docs/img] [--skip-1m] [--parts ...]
 
@@ -27,6 +28,8 @@ import time
 import numpy as np
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "tests" / "python"))
+import meshes  # noqa: E402
 PSB = pathlib.Path("/work/shared/data/psb")
 PAPER_STEP = {1410: 5.4e-3, 3135: 14.8e-3}  # paper: seconds per step for these band sizes
 PAPER_FMM = {1410: 50e-3, 3135: 130e-3}  # paper: fast marching (reinitialisation)
@@ -183,6 +186,22 @@ def part_mesh(sr, args):
     return rows
 
 
+def part_fan(sr, args):
+    """Fans: the cost at a vertex of high valence (topology, fits, face links, search) against the fan's size."""
+    print(f"\n## Fans cut through their centre (default options, best of {args.repeats} CPU time)")
+    print(f"{'fan':>6} {'faces':>7} {'steps':>5} {'end':>10} | {'total s':>7} {'precompute s':>12} {'search s':>8} "
+          f"{'flow s':>6}")
+    rows = []
+    for n in args.fan:
+        V, F, labels = meshes.fan(n)
+        r = best([run(sr, V, F, labels, measure_bare_product=False) for _ in range(args.repeats)], key="cpu")
+        s = r["seconds"]
+        rows.append(dict(fan=n, faces=len(F), **r))
+        print(f"{n:>6} {len(F):>7} {r['steps']:>5} {r['reason']:>10} | {s['total']:>7.2f} {s['precompute']:>12.2f} "
+              f"{s['search']:>8.2f} {s['flow']:>6.2f}")
+    return rows
+
+
 def read_seg(path):
     return np.loadtxt(path, dtype=np.int64).astype(np.int32)
 
@@ -260,7 +279,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--build", default=str(ROOT / "build"), help="build directory holding _segrefine")
     parser.add_argument("--out", default=str(ROOT / "docs" / "img"), help="directory of the plot")
-    parser.add_argument("--parts", nargs="+", default=["band", "sizes", "mesh", "psb"])
+    parser.add_argument("--parts", nargs="+", default=["band", "sizes", "mesh", "psb", "fan"])
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--band-nv", type=int, nargs="+", default=[36, 72, 120])
     parser.add_argument("--rings", type=int, nargs="+", default=[4, 7, 10])
@@ -272,6 +291,7 @@ def main():
     parser.add_argument("--mesh-nu", type=int, nargs="+", default=[288, 1152, 4608, 13888])
     parser.add_argument("--psb", nargs="+", default=["102", "282"], help="PSB ids (about 16K and 24K vertices)")
     parser.add_argument("--psb-cap", type=int, default=-1, help="max_steps for the PSB meshes (-1 = automatic)")
+    parser.add_argument("--fan", type=int, nargs="+", default=[5000, 20000], help="faces around the fans' centres")
     parser.add_argument("--json", help="also write the results here")
     parser.add_argument("--one", help=argparse.SUPPRESS)  # internal: one size in this process
     args = parser.parse_args()
@@ -293,6 +313,8 @@ def main():
         results["mesh"] = part_mesh(sr, args)
     if "psb" in args.parts:
         results["psb"] = part_psb(sr, args)
+    if "fan" in args.parts:
+        results["fan"] = part_fan(sr, args)
     if "band" in args.parts or "mesh" in args.parts:
         plot(results, pathlib.Path(args.out))
     if args.json:

@@ -239,7 +239,9 @@ const std::vector<int>& fit_vertex(const Vertices& V, const MeshTopology& t, int
     if (c.quadratic) principal_curvatures(solution.coefficients, fit);
     return *c.support;
   }
-  throw std::invalid_argument("vertex " + std::to_string(v) + ": no well-conditioned local fit");
+  throw std::invalid_argument("vertex " + std::to_string(v) +
+                              ": no well-conditioned local fit (its neighbours lie nearly on a line, as next to the "
+                              "centre of a fan of very thin triangles; remesh there)");
 }
 
 }  // namespace

@@ -97,21 +97,41 @@ HalfEdgeBuckets half_edges_by_smaller_vertex(const Faces& F, int num_vertices) {
   return buckets;
 }
 
-// Edges numbered in order of first appearance in F (face by face, corner by corner). An edge's first half-edge is
-// the first match in its bucket: no hash table, no allocation per edge.
+// Edges numbered in order of first appearance in F (face by face, corner by corner): an edge's first half-edge is
+// the first match in its bucket, no hash table, no allocation per edge. A small bucket is scanned for each of its
+// half-edges; a bucket of more than kScannedBucket (a vertex of high valence: a disc's centre in a fan of 20000
+// faces) marks each larger vertex's first slot once, so the whole stays O(slots).
 void build_edges(const Faces& F, MeshTopology& t) {
+  constexpr int kScannedBucket = 32;
   const int slots = 3 * t.num_faces;
   const HalfEdgeBuckets buckets = half_edges_by_smaller_vertex(F, t.num_vertices);
+  const auto& offsets = buckets.slots.offsets;
   t.face_edges.resize(t.num_faces, 3);
   int* edge_of_slot = t.face_edges.data();  // row-major: slot 3f + k is face_edges(f, k)
+  std::vector<int> first_of;                // of a large bucket's slots; -1 per larger vertex between buckets
+  for (int lo = 0; lo < t.num_vertices; ++lo) {
+    if (offsets[lo + 1] - offsets[lo] <= kScannedBucket) continue;
+    if (first_of.empty()) first_of.assign(t.num_vertices, -1);
+    for (int i = offsets[lo]; i < offsets[lo + 1]; ++i) {  // in slot order: the first mark is the first slot
+      int& first = first_of[buckets.larger[i]];
+      if (first < 0) first = buckets.slots.indices[i];
+      edge_of_slot[buckets.slots.indices[i]] = first;
+    }
+    for (int i = offsets[lo]; i < offsets[lo + 1]; ++i) first_of[buckets.larger[i]] = -1;
+  }
   std::vector<std::array<int, 2>> edges, edge_faces;
   edges.reserve(slots / 2 + 8);
   edge_faces.reserve(slots / 2 + 8);
   for (int s = 0; s < slots; ++s) {
     const auto [lo, hi] = half_edge(F, s);
-    int match = buckets.slots.offsets[lo];  // s itself is in the bucket: the scan stops at it at the latest
-    while (buckets.larger[match] != hi) ++match;
-    const int first = buckets.slots.indices[match];
+    int first = s;
+    if (offsets[lo + 1] - offsets[lo] <= kScannedBucket) {
+      int match = offsets[lo];  // s itself is in the bucket: the scan stops at it at the latest
+      while (buckets.larger[match] != hi) ++match;
+      first = buckets.slots.indices[match];
+    } else {
+      first = edge_of_slot[s];  // marked above (an earlier first slot holds its edge's number by now)
+    }
     const int f = s / 3;
     if (first == s) {
       edge_of_slot[s] = static_cast<int>(edges.size());
@@ -168,6 +188,7 @@ void build_vertex_neighbors(MeshTopology& t) {
 }  // namespace
 
 int MeshTopology::edge_between(int a, int b) const {
+  if (vertex_faces[a].size() > vertex_faces[b].size()) std::swap(a, b);  // scan the end with fewer faces
   for (int f : vertex_faces[a])
     for (int k = 0; k < 3; ++k) {
       const int e = face_edges(f, k);
@@ -191,19 +212,29 @@ MeshTopology build_topology(const Vertices& V, const Faces& F) {
 
 size_t FanWalk::operator()(const MeshTopology& t, const Faces& F, int v) {
   const IndexRange faces = t.vertex_faces[v];
-  corners.resize(faces.size());
-  for (size_t i = 0; i < faces.size(); ++i) {
+  const size_t n = faces.size();
+  corners.resize(n);
+  for (size_t i = 0; i < n; ++i) {
     const int f = faces[i], k = F(f, 0) == v ? 0 : F(f, 1) == v ? 1 : 2;
     corners[i] = {F(f, k == 2 ? 0 : k + 1), F(f, k == 0 ? 2 : k - 1)};
   }
-  winding.assign(faces.size(), 0);
+  // A wide fan (20000 faces around a disc's centre) finds the faces across each edge (v, w) in its corners sorted by
+  // w, O(n log n); a small one scans all of its faces, O(n^2) but cheaper below kScannedFan.
+  constexpr size_t kScannedFan = 16;
+  by_corner.clear();
+  if (n > kScannedFan) {
+    for (size_t i = 0; i < n; ++i)
+      for (int c = 0; c < 2; ++c) by_corner.push_back({corners[i][c], static_cast<int>(i)});
+    std::sort(by_corner.begin(), by_corner.end());
+  }
+  winding.assign(n, 0);
   winding[0] = 1;
   queue.assign(1, 0);
   for (size_t head = 0; head < queue.size(); ++head) {
     const int i = queue[head];
     const auto [a, b] = corners[i];
-    for (size_t j = 0; j < faces.size(); ++j) {
-      if (winding[j] != 0) continue;
+    auto visit = [&](int j) {
+      if (winding[j] != 0) return;
       const auto [c, d] = corners[j];
       // Faces sharing edge (v, w) are wound alike when they traverse it in opposite directions.
       if (a == d || b == c)
@@ -211,9 +242,17 @@ size_t FanWalk::operator()(const MeshTopology& t, const Faces& F, int v) {
       else if (a == c || b == d)
         winding[j] = -winding[i];
       else
-        continue;
-      queue.push_back(static_cast<int>(j));
+        return;
+      queue.push_back(j);
+    };
+    if (n <= kScannedFan) {
+      for (size_t j = 0; j < n; ++j) visit(static_cast<int>(j));
+      continue;
     }
+    for (const int w : {a, b})
+      for (auto it = std::lower_bound(by_corner.begin(), by_corner.end(), std::array<int, 2>{w, -1});
+           it != by_corner.end() && (*it)[0] == w; ++it)
+        visit((*it)[1]);
   }
   return queue.size();
 }

@@ -22,6 +22,24 @@ std::string error_of(const Vertices& V, const Faces& F) {
   return "";
 }
 
+// A fan of faces around vertex 0 (at height apex_z) over k rim vertices on the unit circle: face i spans rim
+// vertices slice[i] and slice[i] + 1, wound outward where flip[i] > 0 and the other way where it is negative.
+test_meshes::Mesh fan(int k, const std::vector<int>& slice, const std::vector<int>& flip, double apex_z) {
+  test_meshes::Mesh m;
+  m.V.resize(k + 1, 3);
+  m.V.row(0) << 0, 0, apex_z;
+  for (int i = 0; i < k; ++i) m.V.row(i + 1) << std::cos(2 * M_PI * i / k), std::sin(2 * M_PI * i / k), 0;
+  m.F.resize(static_cast<Eigen::Index>(slice.size()), 3);
+  for (size_t i = 0; i < slice.size(); ++i) {
+    const int a = slice[i] + 1, b = (slice[i] + 1) % k + 1;
+    if (flip[i] > 0)
+      m.F.row(i) << 0, a, b;
+    else
+      m.F.row(i) << b, a, 0;
+  }
+  return m;
+}
+
 }  // namespace
 
 TEST(MeshTopology, GridCounts) {
@@ -85,23 +103,42 @@ TEST(MeshTopology, RejectsNonManifoldEdgeAndVertex) {
 TEST(MeshTopology, FanWalkFindsRelativeWindings) {
   for (const bool closed : {true, false}) {
     const int k = 7;
-    Vertices V(k + 1, 3);
-    V.row(0) << 0, 0, 0.3;
-    for (int i = 0; i < k; ++i) V.row(i + 1) << std::cos(2 * M_PI * i / k), std::sin(2 * M_PI * i / k), 0;
     const int faces = closed ? k : k - 1;
-    Faces F(faces, 3);
+    std::vector<int> slice(faces);
+    for (int i = 0; i < faces; ++i) slice[i] = i;
     const std::vector<int> flip = {1, -1, -1, 1, -1, 1, 1};
-    for (int i = 0; i < faces; ++i) {
-      const int a = i + 1, b = (i + 1) % k + 1;
-      if (flip[i] > 0)
-        F.row(i) << 0, a, b;
-      else
-        F.row(i) << b, a, 0;
-    }
+    const auto [V, F] = fan(k, slice, flip, 0.3);
     const MeshTopology t = build_topology(V, F);
     FanWalk walk;
     ASSERT_EQ(walk(t, F, 0), static_cast<size_t>(faces));
     for (int i = 0; i < faces; ++i) EXPECT_EQ(walk.winding[i], flip[i] * flip[0]) << "face " << i;
+  }
+}
+
+// A vertex of high valence (a disc triangulated as a fan, its faces in a shuffled order, some wound the other way):
+// the walk around it and the edges through it read as around a small one, edges numbered in order of first
+// appearance.
+TEST(MeshTopology, AWideFanWalksAndNumbersItsEdgesLikeASmallOne) {
+  const int n = 1500;
+  std::vector<int> order(n), flip(n);
+  for (int i = 0; i < n; ++i) order[i] = (i * 7919) % n, flip[i] = (i * 31) % 5 == 0 ? -1 : 1;  // 7919 is prime
+  const auto [V, F] = fan(n, order, flip, 0.0);
+  const MeshTopology t = build_topology(V, F);
+  FanWalk walk;
+  ASSERT_EQ(walk(t, F, 0), static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) ASSERT_EQ(walk.winding[i], flip[i] * flip[0]) << "face " << i;
+  std::vector<std::array<int, 2>> first_seen;
+  std::vector<int> seen(static_cast<size_t>(n + 1) * (n + 1), 0);
+  for (int f = 0; f < n; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = std::min(F(f, k), F(f, (k + 1) % 3)), b = std::max(F(f, k), F(f, (k + 1) % 3));
+      if (!seen[a * (n + 1) + b]++) first_seen.push_back({a, b});
+    }
+  ASSERT_EQ(t.edges.rows(), static_cast<Eigen::Index>(first_seen.size()));
+  for (size_t e = 0; e < first_seen.size(); ++e) {
+    ASSERT_EQ(t.edges(e, 0), first_seen[e][0]) << e;
+    ASSERT_EQ(t.edges(e, 1), first_seen[e][1]) << e;
+    ASSERT_EQ(t.edge_between(t.edges(e, 1), t.edges(e, 0)), static_cast<int>(e));
   }
 }
 

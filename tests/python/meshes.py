@@ -198,3 +198,20 @@ def polyline_distance(points, curve, closed=True):
         np.einsum("sk,sk->s", ab, ab), 1e-300)
     closest = a[None] + np.clip(t, 0, 1)[..., None] * ab[None]
     return np.linalg.norm(points[:, None] - closest, axis=2).min(axis=1)
+
+
+def fan(n):
+    """A unit disc triangulated as a fan of n faces around its centre (a disc's fill in Blender, a cone's cap),
+    inside two rings of quads split in two; returns V, F and labels cutting it through the centre (off the rim's
+    vertices on the y axis)."""
+    angle = 2 * np.pi * np.arange(n) / n
+    V = np.vstack([np.zeros((1, 3))] + [np.column_stack([r * np.cos(angle), r * np.sin(angle), np.zeros(n)])
+                                        for r in (1.0, 1.05, 1.1)])
+    i = np.arange(n)
+    at = lambda r, k: 1 + r * n + k % n  # noqa: E731
+    F = [np.column_stack([np.zeros(n, int), at(0, i), at(0, i + 1)])]
+    for r in range(2):
+        F += [np.column_stack([at(r, i), at(r + 1, i), at(r + 1, i + 1)]),
+              np.column_stack([at(r, i), at(r + 1, i + 1), at(r, i + 1)])]
+    F = np.vstack(F).astype(np.int32)
+    return V, F, (V[F].mean(axis=1)[:, 0] > 0.013).astype(np.int32)

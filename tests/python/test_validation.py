@@ -3,6 +3,7 @@ import numpy as np
 import pytest
 
 import _segrefine
+import meshes
 
 
 def square():
@@ -43,3 +44,11 @@ def test_int64_faces_accepted_and_inputs_untouched():
     assert G.shape == (12, 4)
     np.testing.assert_array_equal(V, V0)
     np.testing.assert_array_equal(F0, F)
+
+
+def test_a_fan_too_thin_to_fit_is_refused_with_a_reason():
+    # Next to the centre of a fan of 80000 faces a rim vertex's neighbours lie within 1e-4 of a line through it:
+    # no quadratic or plane fits them within the condition bound (a fan of 20000 faces still fits).
+    V, F, labels = meshes.fan(80000)
+    with pytest.raises(ValueError, match="no well-conditioned local fit .*fan of very thin triangles; remesh there"):
+        _segrefine.refine(V, F, labels)

@@ -73,8 +73,9 @@ struct FanWalk {
   // winding[i]: the winding of face vertex_faces[v][i] relative to the first face's (+1 same, -1 opposite; 0 if not
   // reached), as seen across the edges walked.
   std::vector<int> winding;
-  std::vector<int> queue;                   // scratch
-  std::vector<std::array<int, 2>> corners;  // scratch: face i runs v -> corners[i][0] -> corners[i][1] -> v
+  std::vector<int> queue;                     // scratch
+  std::vector<std::array<int, 2>> corners;    // scratch: face i runs v -> corners[i][0] -> corners[i][1] -> v
+  std::vector<std::array<int, 2>> by_corner;  // scratch: (corner, face i), sorted, for a wide fan
 };
 
 // Mean length of the edges of t (the scale "one ring" stands for in tolerances and widths).
