@@ -47,8 +47,9 @@ def test_int64_faces_accepted_and_inputs_untouched():
 
 
 def test_a_fan_too_thin_to_fit_is_refused_with_a_reason():
-    # Next to the centre of a fan of 80000 faces a rim vertex's neighbours lie within 1e-4 of a line through it:
-    # no quadratic or plane fits them within the condition bound (a fan of 20000 faces still fits).
-    V, F, labels = meshes.fan(80000)
+    # Next to the centre of a fan of n faces a rim vertex's neighbours lie within 2 pi / n of a line through it, and
+    # the fits' condition grows with n: from about 76000 faces no quadratic or plane meets the bound (74000 fit).
+    # 160000 is twice past it.
+    V, F, labels = meshes.fan(160000)
     with pytest.raises(ValueError, match="no well-conditioned local fit .*fan of very thin triangles; remesh there"):
         _segrefine.refine(V, F, labels)
