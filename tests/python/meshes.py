@@ -200,13 +200,13 @@ def polyline_distance(points, curve, closed=True):
     return np.linalg.norm(points[:, None] - closest, axis=2).min(axis=1)
 
 
-def fan(n, radii=(1.0, 1.05, 1.1)):
+def fan(n):
     """A unit disc triangulated as a fan of n faces around its centre (a disc's fill in Blender, a cone's cap),
-    inside two rings of quads split in two (the rim and the rings at radii); returns V, F and labels cutting it
-    through the centre (off the rim's vertices on the y axis)."""
+    inside two rings of quads split in two (out to radius 1.1); returns V, F and labels cutting it through the
+    centre (off the rim's vertices on the y axis)."""
     angle = 2 * np.pi * np.arange(n) / n
     V = np.vstack([np.zeros((1, 3))] + [np.column_stack([r * np.cos(angle), r * np.sin(angle), np.zeros(n)])
-                                        for r in radii])
+                                        for r in (1.0, 1.05, 1.1)])
     i = np.arange(n)
     at = lambda r, k: 1 + r * n + k % n  # noqa: E731
     F = [np.column_stack([np.zeros(n, int), at(0, i), at(0, i + 1)])]
