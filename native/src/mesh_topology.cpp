@@ -232,7 +232,7 @@ size_t FanWalk::operator()(const MeshTopology& t, const Faces& F, int v) {
   queue.assign(1, 0);
   for (size_t head = 0; head < queue.size(); ++head) {
     const int i = queue[head];
-    const auto [a, b] = corners[i];
+    const int a = corners[i][0], b = corners[i][1];  // not a structured binding: the lambda below captures them
     auto visit = [&](int j) {
       if (winding[j] != 0) return;
       const auto [c, d] = corners[j];
