@@ -95,10 +95,10 @@ ConvergenceMonitor::ConvergenceMonitor(const Vertices& V, const MeshTopology& t,
                                        const ZeroLevelSet& initial, double initial_energy, double mean_edge)
     : V_(V), t_(t), options_(options), mean_edge_(mean_edge), energies_{initial_energy} {
   crossings_ = crossings(initial);
-  window_.push_back({crossings_, {}, 0.0, 0, initial_energy});
+  window_.push_back({crossings_, {}, 0.0, initial_energy});
 }
 
-bool ConvergenceMonitor::end_period(const ZeroLevelSet& curves, double energy, int steps, double flow_time,
+bool ConvergenceMonitor::end_period(const ZeroLevelSet& curves, double energy, double flow_time,
                                     const LevelSetFlow& flow) {
   const double h = mean_edge_;
   const double tolerance = options_.convergence_tolerance * h;
@@ -107,7 +107,6 @@ bool ConvergenceMonitor::end_period(const ZeroLevelSet& curves, double energy, i
   const double reference_time = options_.reinit_interval * h * h;
   const double scale = std::min(1.0, flow_time / reference_time);
   time_ += flow_time;
-  steps_ += steps;
   const auto now = crossings(curves);
   const Motion moved = motion(crossings_, now);
   crossings_ = now;
@@ -136,7 +135,7 @@ bool ConvergenceMonitor::end_period(const ZeroLevelSet& curves, double energy, i
                            oldest.energy - energy <= kEnergyWindow * options_.convergence_tolerance * energy &&
                            phase_changes(oldest.phases, phases) <=
                                options_.convergence_tolerance * now.size() * window_.size() / kWindowPeriods;
-  window_.push_back({now, std::move(phases), time_, steps_, energy});
+  window_.push_back({now, std::move(phases), time_, energy});
   const double decrease = energies_.back() - energy;
   // A front settling onto its stationary state moves less each period, geometrically: it is stationary too when
   // the motion still to come, extrapolated from the last two periods (m r / (1 - r), r the ratio of their

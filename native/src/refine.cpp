@@ -140,8 +140,7 @@ std::vector<int> flow_loop(const Vertices& V, const Faces& F, const MeshTopology
     if (!flow.bounded()) flow.throw_diverged();
     const ZeroLevelSet current = current_curves(V, F, t, flow);
     const double energy = curve_energy(current, F, g);
-    const bool stationary =
-        convergence.end_period(current, energy, period_steps, period_steps * flow.time_step(), flow);
+    const bool stationary = convergence.end_period(current, energy, period_steps * flow.time_step(), flow);
     report.energy_history.push_back(energy);
     for (int p = 0; p < flow.num_phases(); ++p)
       if (flow.phase_size(p) == 0 && vanished_at[p] < 0) vanished_at[p] = step;

@@ -53,7 +53,7 @@ int periods_to_stationary(double decrease, int periods) {
   ConvergenceMonitor monitor(c.mesh.V, c.ops.topology, options, jittered_cut(c, rng), energy, c.h);
   for (int k = 1; k <= periods; ++k) {
     energy *= 1 - decrease;
-    if (monitor.end_period(jittered_cut(c, rng), energy, 40, 40 * 0.05 * c.h * c.h, flow)) return k;
+    if (monitor.end_period(jittered_cut(c, rng), energy, 40 * 0.05 * c.h * c.h, flow)) return k;
   }
   return -1;
 }

@@ -18,9 +18,9 @@ class ConvergenceMonitor {
   //   mean_edge       the length the tolerance is measured in (FlowOptions::convergence_tolerance edges)
   ConvergenceMonitor(const Vertices& V, const MeshTopology& t, const FlowOptions& options, const ZeroLevelSet& initial,
                      double initial_energy, double mean_edge);
-  // The curves, their J and the flow's phases at the end of a period of `steps` steps and `flow_time` (steps times
-  // dt); true once FlowOptions::convergence_periods periods in a row were quiet.
-  bool end_period(const ZeroLevelSet& curves, double energy, int steps, double flow_time, const LevelSetFlow& flow);
+  // The curves, their J and the flow's phases at the end of a period of `flow_time` (steps times dt); true once
+  // FlowOptions::convergence_periods periods in a row were quiet.
+  bool end_period(const ZeroLevelSet& curves, double energy, double flow_time, const LevelSetFlow& flow);
   // How far the run has come toward its stationary state, in [0, 1], never decreasing: the crossings' mean motion
   // in a period over its quiet threshold, on a log scale from the first period's ratio (1 at the threshold). The
   // step cap is a safety net, so steps over the cap say little about when a run ends.
@@ -38,7 +38,6 @@ class ConvergenceMonitor {
     std::vector<Crossing> crossings;
     std::vector<std::pair<int, int>> phases;  // (vertex, phase) of the vertices in some band, sorted
     double time;                              // flow time at its extraction
-    int steps;                                // steps taken before it
     double energy;                            // J of its curves
   };
   static std::vector<std::pair<int, int>> band_phases(const LevelSetFlow& flow);
@@ -61,7 +60,6 @@ class ConvergenceMonitor {
   std::deque<Snapshot> window_;                     // the ends of the last periods (kWindowPeriods at most)
   std::map<std::pair<int, int>, int> front_index_;  // (label_a, label_b) of a curve -> its front
   double time_ = 0;
-  int steps_ = 0;
   std::vector<double> energies_;  // J at the end of every period, the start first
   double previous_motion_ = -1, previous_decrease_ = -1;
   int quiet_periods_ = 0;
