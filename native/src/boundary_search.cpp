@@ -250,6 +250,8 @@ class SwapMoves {
     return sum / shared;
   }
 
+  double g_face(int f) const { return (g_(F_(f, 0)) + g_(F_(f, 1)) + g_(F_(f, 2))) / 3; }
+
   // Face f's links as seen from f (at views_[view_at_[f]], view_size_[f] of them), computed once per search: tubes
   // overlap at junctions, and sweeps repeat. Returns where they start.
   long view(int f) {
@@ -304,8 +306,9 @@ class SwapMoves {
           cut.add_sink(n, cost);
         }
       }
-      if (input_(f) == tube.a) cut.add_source(n, tube.lambda * face_area_(f));
-      if (input_(f) == tube.b) cut.add_sink(n, tube.lambda * face_area_(f));
+      const double area_cost = tube.lambda * face_area_(f) * fidelity_density(g_face(f));
+      if (input_(f) == tube.a) cut.add_source(n, area_cost);
+      if (input_(f) == tube.b) cut.add_sink(n, area_cost);
     }
     cut.solve();
     solved_at_[k] = ++clock_;

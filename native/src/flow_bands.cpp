@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "flow_scheme.h"
+#include "segrefine/boundary_search.h"
 #include "segrefine/level_set_flow.h"
 #include "segrefine/zero_level_set.h"
 
@@ -199,13 +200,14 @@ void LevelSetFlow::index_bands() {
   share_interfaces();
 }
 
-// The balloon nu g and the fidelity lambda g, which pushes each front back toward the input's boundary (grows the
-// phase where the input had it, shrinks it elsewhere). Each grows one side and shrinks the other at its rate, so the
-// projection moves the front at that rate: nu g between a grown and a shrunk phase, as in Eq. 4 with one U.
+// The balloon nu g and the fidelity lambda fidelity_density(g), which pushes each front back toward the input's
+// boundary (grows the phase where the input had it, shrinks it elsewhere). Each grows one side and shrinks the other at
+// its rate, so the projection moves the front at that rate: nu g between a grown and a shrunk phase, as in Eq. 4 with
+// one U.
 double LevelSetFlow::area_speed(int phase, int v) const {
   double r = (balloon_phase_[phase] ? 1.0 : -1.0) * options_.balloon * g_(v);
   if (constraints_.fidelity.size() != 0) {
-    const double f = constraints_.fidelity(v) * g_(v);
+    const double f = constraints_.fidelity(v) * fidelity_density(g_(v));
     r += constraints_.reference_phases(v) == phase ? f : -f;
   }
   return r;

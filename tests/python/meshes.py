@@ -180,6 +180,25 @@ def limb(samples=260, around=96, body=1.0, radius=0.35, length=1.5):
     return V, F, crease, spacing
 
 
+def filleted_limb(fillet, samples=260, around=96, body=1.0, radius=0.35, length=1.5):
+    """The limb with its crease rounded: a circular arc of radius `fillet` in the profile, tangent to the body and
+    to the limb, so the concave curvature is 1 / fillet all across it and the crease is a band, not a ring. Returns
+    V, F, the z range of the band (low, high) and the profile's arc-length spacing."""
+    high = np.sqrt((body + fillet) ** 2 - (radius + fillet) ** 2)  # the arc's centre and its end on the limb
+    low = high * body / (body + fillet)                               # its end on the body
+    phi = np.linspace(-np.pi / 2, np.arcsin(low / body), 400)
+    sphere = np.column_stack([body * np.cos(phi), body * np.sin(phi)])
+    a = np.linspace(np.arctan2(low - high, (radius + fillet) * (body / (body + fillet) - 1)), -np.pi, 200)[1:]
+    arc = np.column_stack([radius + fillet + fillet * np.cos(a), high + fillet * np.sin(a)])
+    shaft = np.column_stack([np.full(200, radius), np.linspace(high, high + length, 200)])
+    t = np.linspace(0, np.pi / 2, 100)
+    tip = np.column_stack([radius * np.cos(t), high + length + radius * np.sin(t)])
+    profile = arc_length_profile(np.vstack([sphere, arc, shaft[1:], tip[1:]]), samples)
+    spacing = float(np.linalg.norm(np.diff(profile, axis=0), axis=1).mean())
+    V, F = revolution(profile, around)
+    return V, F, (low, high), spacing
+
+
 def bump_blob(level):
     """An icosphere (20 * 4^level faces) with a round bump on top: a concave crease ring at its foot (z about 0.62)
     and a convex shoulder above it. The same shape at every level, for resolution studies."""

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import _segrefine
-from meshes import bump_blob, icosphere, limb, mean_edge_length, polyline_distance, revolution
+from meshes import bump_blob, filleted_limb, icosphere, limb, mean_edge_length, polyline_distance, revolution
 
 
 @pytest.fixture(scope="module")
@@ -46,6 +46,22 @@ def test_the_limb_at_twice_the_resolution_finds_its_crease(side, jitter):
     assert report["steps"] <= 1000
     points = np.vstack([c["points"] for c in out["curves"]])
     assert np.abs(points[:, 2] - crease).mean() < 0.5 * h
+
+
+@pytest.mark.parametrize("side", [-1, 1])
+@pytest.mark.parametrize("rings", [2, 4])
+def test_a_rounded_crease_is_found_from_either_side_and_the_run_ends(side, rings):
+    # A crease rounded by a fillet 15 edges of arc long: g is alike across a valley about 9 edges wide in z, so the
+    # search and the flow must minimise one energy, or the flow drifts across the valley from the searched cut for
+    # thousands of steps. Bound: a few times the steps of a sharp crease (120-200).
+    V, F, (low, high), h = filleted_limb(0.2)
+    out = _segrefine.refine(V, F, ring_labels(V, F, (low if side < 0 else high) + side * rings * h))
+    report = out["report"]
+    assert report["converged"], report["reason"]
+    assert report["steps"] <= 2000
+    assert len(out["curves"]) == 1
+    z = out["curves"][0]["points"][:, 2]
+    assert z.min() > low - 0.5 * h and z.max() < high + 0.5 * h
 
 
 def test_a_longer_budget_changes_nothing(limb_mesh):

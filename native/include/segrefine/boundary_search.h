@@ -1,6 +1,6 @@
 // The global step of the refinement energy (docs/design.md, "Refinement energy"): every boundary between two
 // labelled segments is moved to the minimum of
-//   J(S) = integral of g along the boundary  +  lambda * area(S xor S0)
+//   J(S) = integral of g along the boundary  +  lambda * integral over S xor S0 of fidelity_density(g)
 // among the segmentations S that differ from the input S0 only inside the search tube around that boundary, by a
 // minimum cut of the tube's faces whose links measure the boundary's length whatever its direction (face_links.h;
 // g where a link is cut: the mean over the corners its two faces share). It looks on both sides of the boundary at
@@ -34,6 +34,15 @@ struct SearchOptions {
   // human inputs and leaves the displaced one as it is (docs/evaluation.md).
   double vanishing_depth = 0.06;
 };
+
+// The density of J's area term: half of it uniform, half following g. The search's face costs and the flow's
+// fidelity speed take the same density, so the two stages minimise one energy: where they differed (a uniform cost
+// in the search, g in the flow) a boundary in a rounded crease, g alike across a valley many edges wide, drifted from
+// the searched cut toward the flow's own balance for thousands of steps. The uniform half holds a boundary that
+// lies where g is low anyway; the half in g lets a crease hold a front against the fidelity, so the flow reaches
+// the bottom of a crease that a mesh rounds over a few edges (docs/design.md, "Refinement energy").
+constexpr double kFidelityShareOfG = 0.5;
+inline double fidelity_density(double g) { return (1 - kFidelityShareOfG) + kFidelityShareOfG * g; }
 
 constexpr double kMinimumTubeRings = 2.0;
 constexpr double kVanishingDepthRings = 3.0;

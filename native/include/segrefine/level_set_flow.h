@@ -79,8 +79,8 @@ struct FlowConstraints {
   std::vector<char> free_vertices;
   int unconfined_phase = -1;
   // #V fidelity lambda of J (the L1 term to the input): phase p's front at vertex v moves toward the input's
-  // boundary with normal speed fidelity(v) g(v), growing p where reference_phases(v) == p and shrinking it
-  // elsewhere. Weighted by g: inside a crease the crease holds the front (docs/design.md, "Refinement energy").
+  // boundary with normal speed fidelity(v) fidelity_density(g(v)) (boundary_search.h: the search's density),
+  // growing p where reference_phases(v) == p and shrinking it elsewhere.
   Vector fidelity;
   IntVector reference_phases;
 };
