@@ -36,9 +36,9 @@ struct SearchOptions {
 };
 
 // The density of J's area term: half of it uniform, half following g. The search's face costs and the flow's
-// fidelity speed take the same density, so the two stages minimise one energy: where they differed (a uniform cost
-// in the search, g in the flow) a boundary in a rounded crease, g alike across a valley many edges wide, drifted from
-// the searched cut toward the flow's own balance for thousands of steps. The uniform half holds a boundary that
+// fidelity speed take the same density, so the two stages minimise one energy: with two densities (a uniform cost in
+// the search, g in the flow) a boundary in a rounded crease, g alike across a valley many edges wide, drifts from the
+// searched cut toward the flow's own balance for thousands of steps. The uniform half holds a boundary that
 // lies where g is low anyway; the half in g lets a crease hold a front against the fidelity, so the flow reaches
 // the bottom of a crease that a mesh rounds over a few edges (docs/design.md, "Refinement energy").
 constexpr double kFidelityShareOfG = 0.5;
