@@ -169,14 +169,7 @@ def limb(samples=260, around=96, body=1.0, radius=0.35, length=1.5):
     """A sphere (the body) with a cylinder (the limb, rounded tip) growing out along +z: one concave crease ring
     where they meet, at z = crease. Returns V, F, crease z, and the profile's arc-length spacing."""
     crease = np.sqrt(body ** 2 - radius ** 2)
-    phi = np.linspace(-np.pi / 2, np.arcsin(crease / body), 400)
-    sphere = np.column_stack([body * np.cos(phi), body * np.sin(phi)])
-    shaft = np.column_stack([np.full(200, radius), np.linspace(crease, crease + length, 200)])
-    a = np.linspace(0, np.pi / 2, 100)
-    tip = np.column_stack([radius * np.cos(a), crease + length + radius * np.sin(a)])
-    profile = arc_length_profile(np.vstack([sphere, shaft[1:], tip[1:]]), samples)
-    spacing = float(np.linalg.norm(np.diff(profile, axis=0), axis=1).mean())
-    V, F = revolution(profile, around)
+    V, F, spacing = body_and_limb(crease, crease, np.zeros((0, 2)), samples, around, body, radius, length)
     return V, F, crease, spacing
 
 
@@ -186,17 +179,25 @@ def filleted_limb(fillet, samples=260, around=96, body=1.0, radius=0.35, length=
     V, F, the z range of the band (low, high) and the profile's arc-length spacing."""
     high = np.sqrt((body + fillet) ** 2 - (radius + fillet) ** 2)  # the arc's centre and its end on the limb
     low = high * body / (body + fillet)                               # its end on the body
-    phi = np.linspace(-np.pi / 2, np.arcsin(low / body), 400)
-    sphere = np.column_stack([body * np.cos(phi), body * np.sin(phi)])
     a = np.linspace(np.arctan2(low - high, (radius + fillet) * (body / (body + fillet) - 1)), -np.pi, 200)[1:]
     arc = np.column_stack([radius + fillet + fillet * np.cos(a), high + fillet * np.sin(a)])
+    V, F, spacing = body_and_limb(low, high, arc, samples, around, body, radius, length)
+    return V, F, (low, high), spacing
+
+
+def body_and_limb(low, high, joint, samples, around, body, radius, length):
+    """The limb's surface of revolution: the body's sphere up to z = low, the profile points `joint` (from the
+    sphere to the limb's foot, that excluded), the limb from z = high and its rounded tip. Returns V, F and the
+    profile's arc-length spacing."""
+    phi = np.linspace(-np.pi / 2, np.arcsin(low / body), 400)
+    sphere = np.column_stack([body * np.cos(phi), body * np.sin(phi)])
     shaft = np.column_stack([np.full(200, radius), np.linspace(high, high + length, 200)])
     t = np.linspace(0, np.pi / 2, 100)
     tip = np.column_stack([radius * np.cos(t), high + length + radius * np.sin(t)])
-    profile = arc_length_profile(np.vstack([sphere, arc, shaft[1:], tip[1:]]), samples)
+    profile = arc_length_profile(np.vstack([sphere, joint, shaft[1:], tip[1:]]), samples)
     spacing = float(np.linalg.norm(np.diff(profile, axis=0), axis=1).mean())
     V, F = revolution(profile, around)
-    return V, F, (low, high), spacing
+    return V, F, spacing
 
 
 def bump_blob(level):
