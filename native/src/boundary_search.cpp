@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <queue>
+#include <set>
 
 #include "segrefine/face_links.h"
 #include "segrefine/max_flow.h"
@@ -183,7 +184,12 @@ std::vector<Tube> build_tubes(const Vertices& V, const Faces& F, const MeshTopol
   return tubes;
 }
 
-// Swap moves: each tube's two labels exchange faces by a minimum cut, until no face changes; every move lowers J.
+// Swap moves: two labels that meet in the tubes exchange faces by a minimum cut, until no face changes; every move
+// lowers J. A move of labels a, b spans every tube its a-b boundary lies in, whatever the labels the input had
+// there, as the flow may move any tube vertex to any phase: a segment taken into one neighbour can then be taken
+// into another, and two labels that meet only after a move (a segment between them pinched off) get a move of
+// their own. Moves restricted to their own input boundary's tube leave the flow to finish such changes, by the
+// slow slide of their junctions (steps that grow with the resolution).
 class SwapMoves {
  public:
   SwapMoves(const Vertices& V, const Faces& F, const MeshTopology& t, const IntVector& input, const Vector& face_area,
@@ -196,42 +202,87 @@ class SwapMoves {
         g_(g),
         h_(h),
         tubes_(tubes),
+        lambda_(Vector::Zero(t.num_faces)),
         node_(t.num_faces, -1),
         changed_by_(t.num_faces, -1),
         changed_at_(t.num_faces, -1),
-        solved_at_(tubes.size(), -1),
+        in_region_(t.num_faces, 0),
         view_at_(t.num_faces, -1),
         view_size_(t.num_faces, 0) {
     size_t faces = 0;  // a face has 12 links where 6 faces meet at each corner; the faces next to tubes add a few
-    for (const Tube& tube : tubes) faces += tube.faces.size();
+    for (const Tube& tube : tubes) {
+      faces += tube.faces.size();
+      for (int f : tube.faces) lambda_(f) = std::max(lambda_(f), tube.lambda);  // as the flow's fidelity rate
+    }
     views_.reserve(13 * faces);
   }
 
-  // Sweeps over the tubes until none changes a face (at most kMaxSearchSweeps); returns the sweeps made.
+  // Sweeps over the label pairs that meet in the tubes until none changes a face (at most kMaxSearchSweeps);
+  // returns the sweeps made.
   int run(IntVector& labels) {
     int sweeps = 0;
     for (int sweep = 0; sweep < kMaxSearchSweeps; ++sweep) {
       ++sweeps;
       int changed = 0;
-      for (size_t k = 0; k < tubes_.size(); ++k)
-        if (sweep == 0 || touched_by_others(k)) changed += solve(k, labels);
+      for (const auto& [pair, touching] : meeting_pairs(labels)) {
+        Move& move = moves_[pair];
+        std::vector<int> faces = region(pair, touching, labels);
+        if (move.solved_at >= 0 && faces == move.faces && !touched_by_others(move)) continue;
+        move.faces = std::move(faces);
+        changed += solve(move, pair, labels);
+      }
       if (changed == 0) break;
     }
     return sweeps;
   }
 
  private:
-  // A tube's cut depends only on the labels in and next to its tube, so a later sweep solves it again only if
-  // another tube changed a face there since (its own changes leave its problem as it was).
-  bool changed_by_other(int f, size_t k) const {
-    return f >= 0 && changed_at_[f] > solved_at_[k] && changed_by_[f] != static_cast<int>(k);
+  struct Move {
+    std::vector<int> faces;  // the faces of its last cut, sorted
+    long solved_at = -1;
+    int id = -1;
+  };
+
+  // The label pairs that meet across an edge of a tube face, each with the tubes its boundary lies in.
+  std::map<std::pair<int, int>, std::set<int>> meeting_pairs(const IntVector& labels) const {
+    std::map<std::pair<int, int>, std::set<int>> pairs;
+    for (size_t k = 0; k < tubes_.size(); ++k)
+      for (int f : tubes_[k].faces)
+        for (int c = 0; c < 3; ++c) {
+          const int e = t_.face_edges(f, c);
+          const int q = t_.edge_faces(e, 0) == f ? t_.edge_faces(e, 1) : t_.edge_faces(e, 0);
+          if (q < 0 || labels(q) < 0 || labels(f) < 0 || labels(q) == labels(f)) continue;
+          pairs[{std::min(labels(f), labels(q)), std::max(labels(f), labels(q))}].insert(static_cast<int>(k));
+        }
+    return pairs;
   }
-  bool touched_by_others(size_t k) const {
-    for (int f : tubes_[k].faces) {
-      if (changed_by_other(f, k)) return true;
+
+  // The faces of the touching tubes now labelled a or b.
+  std::vector<int> region(const std::pair<int, int>& pair, const std::set<int>& touching, const IntVector& labels) {
+    std::vector<int> faces;
+    for (int k : touching)
+      for (int f : tubes_[k].faces)
+        if ((labels(f) == pair.first || labels(f) == pair.second) && !in_region_[f]) {
+          in_region_[f] = 1;
+          faces.push_back(f);
+        }
+    for (int f : faces) in_region_[f] = 0;
+    std::sort(faces.begin(), faces.end());
+    return faces;
+  }
+
+  // A move's cut depends only on its faces and the labels in and next to them, so a later sweep solves it again
+  // only if its faces differ or another move changed a face there since (its own changes leave its problem as it
+  // was).
+  bool changed_by_other(int f, const Move& move) const {
+    return f >= 0 && changed_at_[f] > move.solved_at && changed_by_[f] != move.id;
+  }
+  bool touched_by_others(const Move& move) const {
+    for (int f : move.faces) {
+      if (changed_by_other(f, move)) return true;
       for (int c = 0; c < 3; ++c) {
         const int e = t_.face_edges(f, c);
-        if (changed_by_other(t_.edge_faces(e, 0), k) || changed_by_other(t_.edge_faces(e, 1), k)) return true;
+        if (changed_by_other(t_.edge_faces(e, 0), move) || changed_by_other(t_.edge_faces(e, 1), move)) return true;
       }
     }
     return false;
@@ -273,17 +324,14 @@ class SwapMoves {
     return it != end && it->face == f ? it->weight : 0.0;
   }
 
-  // The minimum cut of tube k's faces still labelled a or b: Crofton links between faces sharing a vertex, the
-  // faces next to the tube as terminals, and the fidelity to the input labels. Returns the faces that changed label.
-  int solve(size_t k, IntVector& labels) {
-    const Tube& tube = tubes_[k];
-    std::vector<int> faces;
-    for (int f : tube.faces)
-      if (labels(f) == tube.a || labels(f) == tube.b) {
-        node_[f] = static_cast<int>(faces.size());
-        faces.push_back(f);
-      }
-    size_t ends = 0;  // each link inside the tube is seen from both of its faces
+  // The minimum cut of a move's faces still labelled a or b: Crofton links between faces sharing a vertex, the
+  // faces next to them as terminals, and the fidelity to the input labels. Returns the faces that changed label.
+  int solve(Move& move, const std::pair<int, int>& pair, IntVector& labels) {
+    const auto [a, b] = pair;
+    if (move.id < 0) move.id = next_id_++;
+    const std::vector<int>& faces = move.faces;
+    for (size_t i = 0; i < faces.size(); ++i) node_[faces[i]] = static_cast<int>(i);
+    size_t ends = 0;  // each link inside the move is seen from both of its faces
     for (int f : faces) {
       view(f);
       ends += view_size_[f];
@@ -294,31 +342,31 @@ class SwapMoves {
       const long mine = view(f);
       for (int j = 0; j < view_size_[f]; ++j) {
         const int q = views_[mine + j].face, other = node_[q];
-        if (other >= 0 && q < f) continue;                                      // added from q's side
-        if (other < 0 && labels(q) != tube.a && labels(q) != tube.b) continue;  // paid whatever f's label
-        const double their_share = share_of(q, f);                              // may grow views_: index it again below
+        if (other >= 0 && q < f) continue;                            // added from q's side
+        if (other < 0 && labels(q) != a && labels(q) != b) continue;  // paid whatever f's label
+        const double their_share = share_of(q, f);                    // may grow views_: index it again below
         const double cost = 0.5 * h_ * (views_[mine + j].weight + their_share) * g_between(f, q);
         if (other >= 0) {
           cut.add_link(n, other, cost);
-        } else if (labels(q) == tube.a) {
+        } else if (labels(q) == a) {
           cut.add_source(n, cost);
         } else {
           cut.add_sink(n, cost);
         }
       }
-      const double area_cost = tube.lambda * face_area_(f) * fidelity_density(g_face(f));
-      if (input_(f) == tube.a) cut.add_source(n, area_cost);
-      if (input_(f) == tube.b) cut.add_sink(n, area_cost);
+      const double area_cost = lambda_(f) * face_area_(f) * fidelity_density(g_face(f));
+      if (input_(f) == a) cut.add_source(n, area_cost);
+      if (input_(f) == b) cut.add_sink(n, area_cost);
     }
     cut.solve();
-    solved_at_[k] = ++clock_;
+    move.solved_at = ++clock_;
     int changed = 0;
     for (size_t i = 0; i < faces.size(); ++i) {
       const int f = faces[i];
-      const int label = cut.on_source_side(static_cast<int>(i)) ? tube.a : tube.b;
+      const int label = cut.on_source_side(static_cast<int>(i)) ? a : b;
       if (label != labels(f)) {
         ++changed;
-        changed_by_[f] = static_cast<int>(k);
+        changed_by_[f] = move.id;
         changed_at_[f] = clock_;
       }
       labels(f) = label;
@@ -335,12 +383,16 @@ class SwapMoves {
   const Vector& g_;
   const double h_;  // the unit of the links' weights
   const std::vector<Tube>& tubes_;
+  Vector lambda_;  // #F the largest lambda of the tubes a face lies in
+  std::map<std::pair<int, int>, Move> moves_;
   std::vector<int> node_, changed_by_;
-  std::vector<long> changed_at_, solved_at_;
+  std::vector<long> changed_at_;
+  std::vector<char> in_region_;
   std::vector<FaceLink> views_, scratch_;
   std::vector<long> view_at_;
   std::vector<int> view_size_;
   long clock_ = 0;
+  int next_id_ = 0;
 };
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include "flow_scheme.h"
 #include "segrefine/boundary_search.h"
+#include "segrefine/labels.h"
 #include "segrefine/level_set_flow.h"
 #include "segrefine/zero_level_set.h"
 
@@ -348,6 +349,61 @@ void LevelSetFlow::project() {
   }
   // Committed after the sweep, so "reached" looks at the phases before this step.
   for (const auto& [v, phase] : changed_) vertex_phases_(v) = phase;
+}
+
+// A phase left on a few vertices that wins no face's area majority is already gone from the face labels; its
+// curve, a loop inside the faces around them, shrinks only as fast as phi relaxes there: geometrically, for
+// thousands of steps where those faces are many edges long (the centre of a fan). It gives each vertex to the
+// neighbouring phase with the smallest phi there, as the projection would once the loop closed. Held vertices too:
+// where faces are long, a segment's core (kCoreRings mean edges deep) can be one vertex that wins no face, around
+// which the loop shrinks for ever.
+int LevelSetFlow::dissolve_faceless_phases() {
+  if (options_.keep_segments) return 0;
+  std::vector<std::vector<int>> vertices(num_phases_);
+  for (int v : band_vertices_) {
+    const int p = vertex_phases_(v);
+    if (phase_size_[p] <= kMaxFacelessVertices) vertices[p].push_back(v);
+  }
+  const auto& neighbours = ops_.topology.vertex_neighbors;
+  int dissolved = 0;
+  for (int p = 0; p < num_phases_; ++p) {
+    if (vertices[p].empty() || static_cast<int>(vertices[p].size()) != phase_size_[p]) continue;
+    if ((balloon_phase_[p] ? 1.0 : -1.0) * options_.balloon > 0) continue;  // a seed the balloon grows
+    std::vector<int> faces;
+    for (int v : vertices[p])
+      faces.insert(faces.end(), ops_.topology.vertex_faces[v].begin(), ops_.topology.vertex_faces[v].end());
+    std::sort(faces.begin(), faces.end());
+    faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+    Faces around(static_cast<Eigen::Index>(faces.size()), 3);
+    for (size_t i = 0; i < faces.size(); ++i) around.row(static_cast<Eigen::Index>(i)) = F_.row(faces[i]);
+    const IntVector owner = face_labels_from_phases(around, vertex_phases_, [&](int v, int q) { return phi(v, q); });
+    if ((owner.array() == p).any()) continue;
+    for (int v : vertices[p]) {
+      const int slot = band_slot_[v];
+      int own = -1, next = -1;
+      for (int e = entry_offset_[slot]; e < entry_offset_[slot + 1]; ++e) {
+        const int q = bands_[entry_band_[e]].phase;
+        if (q == p) {
+          own = e;
+          continue;
+        }
+        bool reached = false;
+        for (int w : neighbours[v]) reached |= vertex_phases_(w) == q;
+        if (reached && (next < 0 || bands_[entry_band_[e]].phi(entry_local_[e]) <
+                                        bands_[entry_band_[next]].phi(entry_local_[next])))
+          next = e;
+      }
+      if (own < 0 || next < 0) continue;
+      std::swap(bands_[entry_band_[own]].phi(entry_local_[own]), bands_[entry_band_[next]].phi(entry_local_[next]));
+      const int q = bands_[entry_band_[next]].phase;
+      vertex_phases_(v) = q;
+      --phase_size_[p];
+      ++phase_size_[q];
+      phase_moved_[p] = phase_moved_[q] = 1;
+    }
+    ++dissolved;
+  }
+  return dissolved;
 }
 
 }  // namespace segrefine

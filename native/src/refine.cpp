@@ -138,6 +138,7 @@ std::vector<int> flow_loop(const Vertices& V, const Faces& F, const MeshTopology
     }
     const auto period_start = thread_seconds();
     if (!flow.bounded()) flow.throw_diverged();
+    flow.dissolve_faceless_phases();
     const ZeroLevelSet current = current_curves(V, F, t, flow);
     const double energy = curve_energy(current, F, g);
     const bool stationary = convergence.end_period(current, energy, period_steps * flow.time_step(), flow);

@@ -224,14 +224,20 @@ def fan(n):
     """A unit disc triangulated as a fan of n faces around its centre (a disc's fill in Blender, a cone's cap),
     inside two rings of quads split in two (out to radius 1.1); returns V, F and labels cutting it through the
     centre (off the rim's vertices on the y axis)."""
+    V, F = fan_in_annulus(n, rings=2, outer=1.1)
+    return V, F, (V[F].mean(axis=1)[:, 0] > 0.013).astype(np.int32)
+
+
+def fan_in_annulus(n, rings=10, outer=2.0):
+    """A unit disc triangulated as a fan of n faces around its centre (spokes one unit long, many mean edges), inside
+    an annulus of `rings` rings of quads split in two out to radius `outer`, in the plane z = 0; returns V, F."""
     angle = 2 * np.pi * np.arange(n) / n
     V = np.vstack([np.zeros((1, 3))] + [np.column_stack([r * np.cos(angle), r * np.sin(angle), np.zeros(n)])
-                                        for r in (1.0, 1.05, 1.1)])
+                                        for r in np.linspace(1.0, outer, rings + 1)])
     i = np.arange(n)
     at = lambda r, k: 1 + r * n + k % n  # noqa: E731
     F = [np.column_stack([np.zeros(n, int), at(0, i), at(0, i + 1)])]
-    for r in range(2):
+    for r in range(rings):
         F += [np.column_stack([at(r, i), at(r + 1, i), at(r + 1, i + 1)]),
               np.column_stack([at(r, i), at(r + 1, i + 1), at(r, i + 1)])]
-    F = np.vstack(F).astype(np.int32)
-    return V, F, (V[F].mean(axis=1)[:, 0] > 0.013).astype(np.int32)
+    return V, np.vstack(F).astype(np.int32)

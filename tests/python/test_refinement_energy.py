@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 import _segrefine
-from meshes import bump_blob, filleted_limb, icosphere, limb, mean_edge_length, polyline_distance, revolution
+from meshes import (bump_blob, fan_in_annulus, filleted_limb, icosphere, limb, mean_edge_length, polyline_distance,
+                    revolution)
 
 
 @pytest.fixture(scope="module")
@@ -129,6 +130,41 @@ def test_a_thin_band_vanishes_only_below_the_vanishing_depth():
     kept = _segrefine.refine(V, F, labels, vanishing_depth=0)
     assert kept["report"]["converged"] and kept["report"]["events"] == []
     assert np.count_nonzero(kept["face_labels"] == 1) == pytest.approx(np.count_nonzero(labels == 1), rel=0.1)
+
+
+@pytest.mark.parametrize("level", [4, 5])
+def test_a_segment_pinched_between_two_others_is_refined_by_the_search(level):
+    # A cap (z > 0.5) inside a hemisphere tilted 25 degrees, the band between them 1-2 edges wide on one side: J
+    # takes the band's thin side away, so segments 0 and 2 come to meet where the input had no boundary of theirs.
+    # With moves only between labels the input put next to each other, over their own tube's input faces, the flow
+    # must make that change by sliding the junctions: 2160 and 2440 steps, relabelling 5.4% and 2.2% of the area
+    # after the search. Bound: the flow only polishes what the search found.
+    V, F = icosphere(level)
+    c = V[F].mean(axis=1)
+    c /= np.linalg.norm(c, axis=1, keepdims=True)
+    tilt = np.radians(25)
+    labels = np.where(c[:, 2] > 0.5, 2, np.where(c @ [np.sin(tilt), 0, np.cos(tilt)] > 0, 1, 0)).astype(np.int32)
+    area = 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]), axis=1)
+    searched = _segrefine.refine(V, F, labels, max_steps=0)["face_labels"]
+    out = _segrefine.refine(V, F, labels)
+    assert out["report"]["converged"]
+    assert out["report"]["steps"] <= 1000
+    assert area[searched != out["face_labels"]].sum() / area.sum() < 0.02
+    assert sorted(tuple(c["segments"]) for c in out["curves"]) == [(0, 1), (0, 2), (1, 2)]
+
+
+@pytest.mark.parametrize("n", [32, 64])
+def test_a_core_that_wins_no_face_vanishes_and_the_run_ends(n):
+    # A disc filled by a fan of long faces, under g = 1: it shrinks to its core, the fan's centre alone, which wins
+    # no face. Left there, the loop around that vertex shrinks geometrically, 1160 and 1840 steps to a loop 0.02
+    # long, with no segment 1 in the face labels and no event saying so. Bound: a few times the shrink's 120-160.
+    V, F = fan_in_annulus(n)
+    labels = (np.linalg.norm(V[F].mean(axis=1)[:, :2], axis=1) < 1).astype(np.int32)
+    out = _segrefine.refine(V, F, labels, criterion="constriction")
+    report = out["report"]
+    assert report["converged"] and report["steps"] <= 600
+    assert [(e["kind"], e["label"]) for e in report["events"]] == [("vanished", 1)]
+    assert 1 not in out["face_labels"] and 1 not in out["vertex_labels"] and out["curves"] == []
 
 
 def test_meridian_of_a_torus_stays_where_it_is():

@@ -53,11 +53,11 @@ struct SearchResult {
   std::vector<char> free_vertices;  // #V: the flow may move their phase (in some tube, or outside the cores)
   Vector fidelity_rate;             // #V lambda of the tube the vertex lies in or whose segment it is in (the largest)
   int tubes = 0;                    // labelled boundaries searched
-  int sweeps = 0;                   // passes over the boundaries until no face changed (at most kMaxSweeps)
+  int sweeps = 0;                   // passes over the moves until no face changed (at most kMaxSearchSweeps)
   double vanishing_depth = 0;       // the depth (mesh units) a segment may have and still vanish
 };
 
-constexpr int kMaxSearchSweeps = 3;
+constexpr int kMaxSearchSweeps = 20;
 
 // face_labels: #F, -1 = unlabelled. Boundaries with the unlabelled region are neither searched nor confined (the
 // balloon force decides where labelled segments go there). g: #V indicator in [0, 1]. confine_flow false: the flow

@@ -37,6 +37,8 @@ enum class Scheme {
 // cap grows to the steps that travel takes (LevelSetFlow::automatic_max_steps).
 constexpr int kAutomaticExplicitSteps = 10000;
 constexpr int kAutomaticSemiImplicitSteps = 2000;
+// A phase on this many vertices or fewer that wins no face is dissolved (LevelSetFlow::dissolve_faceless_phases).
+constexpr int kMaxFacelessVertices = 8;
 // A loop sliding under curve shortening to a neck a distance D away, with curvature ~ 1 / R, takes flow time of
 // order D R <= diagonal^2; the dumbbell's loops take 0.014-0.02 diagonal^2 at two resolutions (docs/design.md).
 constexpr double kCurvatureTravelTime = 0.1;
@@ -122,6 +124,9 @@ class LevelSetFlow {
   void reinitialise();
   // One time step of every phase, then the projection.
   void step();
+  // Without keep_segments: a phase on at most kMaxFacelessVertices vertices that wins no face's area majority gives
+  // them to its neighbours (it has vanished from the labels already). Returns the phases dissolved.
+  int dissolve_faceless_phases();
   // True when a vertex on the last evolved ring of a band changed phase: reinitialise before the next step.
   bool band_exhausted() const { return band_exhausted_; }
   // False when phi left the band's range or is not finite (an unstable step); throw_diverged() says why (a
