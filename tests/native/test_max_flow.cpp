@@ -1,5 +1,5 @@
 // MinCut (max_flow.h): the cut's cost against exhaustive search on small random graphs, the sides it returns, and
-// a grid whose minimum cut is known.
+// two grids whose minimum cuts are known (terminals at the ends; a terminal link on every node).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -87,4 +87,27 @@ TEST(MinCut, GridCutAcrossItsNarrowDirection) {
   int source_side = 0;
   for (int v = 0; v < rows * columns; ++v) source_side += cut.on_source_side(v);
   EXPECT_EQ(source_side, rows);
+}
+
+TEST(MinCut, FidelityOnEveryNodeGathersAcrossTheStrip) {
+  // The search's regime: every node has a terminal link, small against a link. A strip of rows x columns nodes,
+  // unit links, the left half tied to the source and the right half to the sink by eps each: a cut between columns
+  // c and c + 1 costs rows + eps rows |c + 1 - columns / 2|, so the minimum is the middle one, of cost rows, and the
+  // flow that crosses it comes from nodes up to half the strip away (eps columns / 2 = 2 per row).
+  const int rows = 40, columns = 400;
+  const double eps = 4.0 / columns;
+  MinCut cut(rows * columns);
+  auto id = [&](int r, int c) { return r * columns + c; };
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < columns; ++c) {
+      if (c + 1 < columns) cut.add_link(id(r, c), id(r, c + 1), 1.0);
+      if (r + 1 < rows) cut.add_link(id(r, c), id(r + 1, c), 1.0);
+      if (c < columns / 2)
+        cut.add_source(id(r, c), eps);
+      else
+        cut.add_sink(id(r, c), eps);
+    }
+  EXPECT_NEAR(cut.solve(), rows, 1e-9);
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < columns; ++c) ASSERT_EQ(cut.on_source_side(id(r, c)), c < columns / 2) << r << ", " << c;
 }

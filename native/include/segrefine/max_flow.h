@@ -1,8 +1,9 @@
-// Minimum s-t cuts of undirected graphs with terminal links, for the boundary search: Boykov and Kolmogorov's
-// augmenting paths on two search trees that are kept between augmentations ("An experimental comparison of
-// min-cut/max-flow algorithms for energy minimization in vision", PAMI 2004). On the search's tube graphs (faces
-// as nodes, the tube tens to hundreds of faces deep) it grows close to linearly with the graph, where blocking
-// flows (Dinic) need a phase per BFS level: docs/design.md, "Refinement energy".
+// Minimum s-t cuts of undirected graphs with terminal links, for the boundary search: Goldberg and Tarjan's
+// push-relabel, first-in first-out, with global relabelling by a breadth-first search (Cherkassky and Goldberg, "On
+// implementing the push-relabel method for the maximum flow problem", Algorithmica 1997). On the search's tube
+// graphs every face has a terminal link (its fidelity, small against a link), so the flow that crosses the cut
+// gathers from faces tens of rings deep: augmenting paths carry one face's share at a time over that depth, where
+// pushes merge the shares on their way (docs/design.md, "Refinement energy").
 #pragma once
 
 #include <cstddef>
@@ -23,30 +24,21 @@ class MinCut {
   // Solves the cut; returns its cost. Afterwards on_source_side(a) tells a's side (ties go to the sink side:
   // a node is on the source side only when the residual graph reaches it from the source).
   double solve();
-  bool on_source_side(int a) const { return parent_[a] != kFree && !sink_tree_[a]; }
+  bool on_source_side(int a) const { return height_[a] < unreached_; }
 
  private:
-  static constexpr int kFree = -1, kTerminal = -2, kOrphan = -3;
-  int head(int arc) const { return head_[arc]; }
-  bool grow(int node, int& bridge);
-  double augment(int bridge);
-  void adopt();
-  // The distance of node v from its tree's terminal through parents, or -1 if it hangs off an orphan.
-  int origin_distance(int v);
+  long discharge(int v, double& total);
+  void global_relabel();
 
-  int nodes_;
+  int nodes_, unreached_;  // heights run from 1 (next to the source) to #nodes; unreached_ is #nodes + 1
   std::vector<double> source_, sink_;
-  std::vector<double> terminal_;  // > 0: residual capacity from the source; < 0: to the sink
   // Arcs in pairs (2k and 2k + 1 are each other's reverse), grouped by tail: arcs of node v are
   // order_[first_[v]] .. order_[first_[v + 1] - 1].
   std::vector<int> head_, first_, order_;
   std::vector<double> residual_;
-  std::vector<int> parent_;  // arc from the node to its parent, or kFree / kTerminal / kOrphan
-  std::vector<char> sink_tree_, active_;
-  std::vector<int> queue_, orphans_;
-  std::vector<long> stamp_;  // the distance cache of the adoption (Boykov and Kolmogorov's TS / DIST)
-  std::vector<int> distance_;
-  long time_ = 0;
+  std::vector<double> excess_, to_source_;  // the flow runs from the sink's links to the source's
+  std::vector<int> height_, current_arc_, queue_;
+  std::vector<char> queued_;
 };
 
 }  // namespace segrefine
