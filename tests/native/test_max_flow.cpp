@@ -69,7 +69,7 @@ TEST(MinCut, MatchesExhaustiveSearchOnRandomGraphs) {
 
 TEST(MinCut, GridCutAcrossItsNarrowDirection) {
   // rows x columns nodes, unit links; the left column tied to the source, the right one to the sink: the minimum
-  // cuts one horizontal link per row. Long augmenting paths and many orphans.
+  // cuts one horizontal link per row; every path from source to sink is at least 300 nodes long.
   const int rows = 120, columns = 300;
   MinCut cut(rows * columns);
   auto id = [&](int r, int c) { return r * columns + c; };
