@@ -357,15 +357,14 @@ void LevelSetFlow::project() {
 // neighbouring phase with the smallest phi there, as the projection would once the loop closed. Held vertices too:
 // where faces are long, a segment's core (kCoreRings mean edges deep) can be one vertex that wins no face, around
 // which the loop shrinks for ever.
-int LevelSetFlow::dissolve_faceless_phases() {
-  if (options_.keep_segments) return 0;
+void LevelSetFlow::dissolve_faceless_phases() {
+  if (options_.keep_segments) return;
   std::vector<std::vector<int>> vertices(num_phases_);
   for (int v : band_vertices_) {
     const int p = vertex_phases_(v);
     if (phase_size_[p] <= kMaxFacelessVertices) vertices[p].push_back(v);
   }
   const auto& neighbours = ops_.topology.vertex_neighbors;
-  int dissolved = 0;
   for (int p = 0; p < num_phases_; ++p) {
     if (vertices[p].empty() || static_cast<int>(vertices[p].size()) != phase_size_[p]) continue;
     if ((balloon_phase_[p] ? 1.0 : -1.0) * options_.balloon > 0) continue;  // a seed the balloon grows
@@ -401,9 +400,7 @@ int LevelSetFlow::dissolve_faceless_phases() {
       ++phase_size_[q];
       phase_moved_[p] = phase_moved_[q] = 1;
     }
-    ++dissolved;
   }
-  return dissolved;
 }
 
 }  // namespace segrefine

@@ -26,6 +26,15 @@ double cost(const Graph& g, const std::vector<char>& source_side) {
   return c;
 }
 
+// Unit links between the neighbours of a grid of rows x columns nodes, node r * columns + c at (r, c).
+void add_grid_links(MinCut& cut, int rows, int columns) {
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < columns; ++c) {
+      if (c + 1 < columns) cut.add_link(r * columns + c, r * columns + c + 1, 1.0);
+      if (r + 1 < rows) cut.add_link(r * columns + c, (r + 1) * columns + c, 1.0);
+    }
+}
+
 }  // namespace
 
 TEST(MinCut, MatchesExhaustiveSearchOnRandomGraphs) {
@@ -73,11 +82,7 @@ TEST(MinCut, GridCutAcrossItsNarrowDirection) {
   const int rows = 120, columns = 300;
   MinCut cut(rows * columns);
   auto id = [&](int r, int c) { return r * columns + c; };
-  for (int r = 0; r < rows; ++r)
-    for (int c = 0; c < columns; ++c) {
-      if (c + 1 < columns) cut.add_link(id(r, c), id(r, c + 1), 1.0);
-      if (r + 1 < rows) cut.add_link(id(r, c), id(r + 1, c), 1.0);
-    }
+  add_grid_links(cut, rows, columns);
   for (int r = 0; r < rows; ++r) {
     cut.add_source(id(r, 0), 1e6);
     cut.add_sink(id(r, columns - 1), 1e6);
@@ -98,10 +103,9 @@ TEST(MinCut, FidelityOnEveryNodeGathersAcrossTheStrip) {
   const double eps = 4.0 / columns;
   MinCut cut(rows * columns);
   auto id = [&](int r, int c) { return r * columns + c; };
+  add_grid_links(cut, rows, columns);
   for (int r = 0; r < rows; ++r)
     for (int c = 0; c < columns; ++c) {
-      if (c + 1 < columns) cut.add_link(id(r, c), id(r, c + 1), 1.0);
-      if (r + 1 < rows) cut.add_link(id(r, c), id(r + 1, c), 1.0);
       if (c < columns / 2)
         cut.add_source(id(r, c), eps);
       else

@@ -125,8 +125,8 @@ class LevelSetFlow {
   // One time step of every phase, then the projection.
   void step();
   // Without keep_segments: a phase on at most kMaxFacelessVertices vertices that wins no face's area majority gives
-  // them to its neighbours (it has vanished from the labels already). Returns the phases dissolved.
-  int dissolve_faceless_phases();
+  // them to its neighbours (it has vanished from the labels already).
+  void dissolve_faceless_phases();
   // True when a vertex on the last evolved ring of a band changed phase: reinitialise before the next step.
   bool band_exhausted() const { return band_exhausted_; }
   // False when phi left the band's range or is not finite (an unstable step); throw_diverged() says why (a
