@@ -357,12 +357,12 @@ void LevelSetFlow::project() {
 // neighbouring phase with the smallest phi there, as the projection would once the loop closed. Held vertices too:
 // where faces are long, a segment's core (kCoreRings mean edges deep) can be one vertex that wins no face, around
 // which the loop shrinks for ever.
-void LevelSetFlow::dissolve_faceless_phases() {
+void LevelSetFlow::dissolve_faceless_phases(int max_vertices) {
   if (options_.keep_segments) return;
   std::vector<std::vector<int>> vertices(num_phases_);
   for (int v : band_vertices_) {
     const int p = vertex_phases_(v);
-    if (phase_size_[p] <= kMaxFacelessVertices) vertices[p].push_back(v);
+    if (phase_size_[p] <= max_vertices) vertices[p].push_back(v);
   }
   const auto& neighbours = ops_.topology.vertex_neighbors;
   for (int p = 0; p < num_phases_; ++p) {

@@ -4,6 +4,7 @@
 #include "segrefine/refine.h"
 
 #include <algorithm>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -166,6 +167,11 @@ std::vector<int> flow_loop(const Vertices& V, const Faces& F, const MeshTopology
       report.max_band_size = std::max(report.max_band_size, flow.band_size());
     }
   }
+  // A phase that wins no face at the end is gone from the face labels whatever its size (a core of long, thin
+  // faces): it gives up its vertices as well, so the face and vertex labels, the curves and the events agree.
+  flow.dissolve_faceless_phases(std::numeric_limits<int>::max());
+  for (int p = 0; p < flow.num_phases(); ++p)
+    if (flow.phase_size(p) == 0 && vanished_at[p] < 0) vanished_at[p] = report.steps;
   report.seconds_flow = seconds_since(flow_start) - bare_overhead;
   report.band_rebuilds = flow.band_rebuilds();
   report.mass_scaled_vertices = flow.mass_scaled_vertices();

@@ -241,3 +241,34 @@ def fan_in_annulus(n, rings=10, outer=2.0):
         F += [np.column_stack([at(r, i), at(r + 1, i), at(r + 1, i + 1)]),
               np.column_stack([at(r, i), at(r + 1, i + 1), at(r, i + 1)])]
     return V, np.vstack(F).astype(np.int32)
+
+
+def capped_cylinder(around=32, rings=8):
+    """A cylinder of radius 1 from z = -1 to 1 as Blender makes one: `rings` rings of quads split in two, each cap
+    filled from one rim vertex (an n-gon triangulated, every cap face on the rim); returns V, F."""
+    angle = 2 * np.pi * np.arange(around) / around
+    V = np.vstack([np.column_stack([np.cos(angle), np.sin(angle), np.full(around, z)])
+                   for z in np.linspace(-1, 1, rings + 1)])
+    i = np.arange(around)
+    at = lambda r, k: r * around + k % around  # noqa: E731
+    F = []
+    for r in range(rings):
+        F += [np.column_stack([at(r, i), at(r, i + 1), at(r + 1, i + 1)]),
+              np.column_stack([at(r, i), at(r + 1, i + 1), at(r + 1, i)])]
+    k = np.arange(1, around - 1)
+    F += [np.column_stack([at(0, 0 * k), at(0, k + 1), at(0, k)]),
+          np.column_stack([at(rings, 0 * k), at(rings, k), at(rings, k + 1)])]
+    return V, np.vstack(F).astype(np.int32)
+
+
+def subdivided(V, F, labels):
+    """Each face split in four at its edges' midpoints (the same surface); returns V, F and the labels carried to
+    the four children."""
+    edges = np.sort(np.vstack([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
+    unique, index = np.unique(edges, axis=0, return_inverse=True)
+    mid = len(V) + index.reshape(3, len(F)).T  # the midpoints of each face's edges 01, 12, 20
+    V = np.vstack([V, 0.5 * (V[unique[:, 0]] + V[unique[:, 1]])])
+    a, b, c = F.T
+    ab, bc, ca = mid.T
+    F = np.vstack([np.column_stack(t) for t in ((a, ab, ca), (ab, b, bc), (ca, bc, c), (ab, bc, ca))])
+    return V, F.astype(np.int32), np.tile(labels, 4)

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 import _segrefine
-from meshes import (bump_blob, fan_in_annulus, filleted_limb, icosphere, limb, mean_edge_length, polyline_distance,
-                    revolution)
+from meshes import (bump_blob, capped_cylinder, fan_in_annulus, filleted_limb, icosphere, limb, mean_edge_length,
+                    polyline_distance, revolution, subdivided)
 
 
 @pytest.fixture(scope="module")
@@ -241,3 +241,16 @@ def test_two_resolutions_give_the_same_curve(start):
     (coarse, h), (fine, _) = curves
     assert polyline_distance(coarse["points"], fine["points"]).max() < h
     assert coarse["length"] == pytest.approx(fine["length"], rel=0.01)
+
+
+def test_a_segment_that_wins_no_face_is_gone_from_every_output():
+    # A cylinder's top cap, filled from one rim vertex and subdivided once: its faces are long and thin, so what
+    # the flow leaves of it (the core the tube does not reach) is 19 vertices that win no face. The face labels,
+    # the vertex labels, the curves and the events say the same of it.
+    V, F = capped_cylinder()
+    V, F, labels = subdivided(V, F, (V[F].mean(axis=1)[:, 2] > 0.999).astype(np.int32))
+    out = _segrefine.refine(V, F, labels)
+    assert out["report"]["converged"]
+    in_faces = 1 in out["face_labels"]
+    assert (1 in out["vertex_labels"]) == in_faces and bool(out["curves"]) == in_faces
+    assert (("vanished", 1) in [(e["kind"], e["label"]) for e in out["report"]["events"]]) == (not in_faces)

@@ -124,9 +124,9 @@ class LevelSetFlow {
   void reinitialise();
   // One time step of every phase, then the projection.
   void step();
-  // Without keep_segments: a phase on at most kMaxFacelessVertices vertices that wins no face's area majority gives
-  // them to its neighbours (it has vanished from the labels already).
-  void dissolve_faceless_phases();
+  // Without keep_segments: a phase on at most max_vertices vertices, all in the bands, that wins no face's area
+  // majority gives them to its neighbours (it has vanished from the labels already).
+  void dissolve_faceless_phases(int max_vertices = kMaxFacelessVertices);
   // True when a vertex on the last evolved ring of a band changed phase: reinitialise before the next step.
   bool band_exhausted() const { return band_exhausted_; }
   // False when phi left the band's range or is not finite (an unstable step); throw_diverged() says why (a
