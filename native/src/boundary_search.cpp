@@ -397,6 +397,39 @@ class SwapMoves {
 
 }  // namespace
 
+bool too_coarse_for_segments(const Vertices& V, const Faces& F, const MeshTopology& t, const IntVector& face_labels,
+                             const SearchOptions& options) {
+  const Areas area = areas_of(V, F, t, face_labels);
+  const double h = mean_edge_length(V, t), depth = options.vanishing_depth * std::sqrt(area.mesh);
+  if (kVanishingDepthRings * h <= depth) return false;
+  const Depths depths = segment_depths(V, F, t, face_labels);
+  std::map<int, std::vector<Eigen::Index>> boundary;  // each label's edges to another label
+  for (Eigen::Index e = 0; e < t.edges.rows(); ++e) {
+    const int f0 = t.edge_faces(e, 0), f1 = t.edge_faces(e, 1);
+    if (f1 < 0 || face_labels(f0) == face_labels(f1)) continue;
+    boundary[face_labels(f0)].push_back(e);
+    boundary[face_labels(f1)].push_back(e);
+  }
+  for (const auto& [label, edges] : boundary) {
+    const auto it = depths.depth.find(label);
+    if (label < 0 || (it != depths.depth.end() && it->second >= kCoreRings * h)) continue;
+    // Too shallow for a core along its vertices: is it deeper than the vanishing depth between them, as a finer
+    // mesh would measure it? The distance from its faces' centroids to its boundary says.
+    for (int f = 0; f < t.num_faces; ++f) {
+      if (face_labels(f) != label) continue;
+      const Vec3 c = (V.row(F(f, 0)) + V.row(F(f, 1)) + V.row(F(f, 2))) / 3.0;
+      double nearest = INFINITY;
+      for (const Eigen::Index e : edges) {
+        const Vec3 a = V.row(t.edges(e, 0)), b = V.row(t.edges(e, 1));
+        const double s = std::clamp((c - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+        nearest = std::min(nearest, (c - a - s * (b - a)).norm());
+      }
+      if (nearest > depth) return true;
+    }
+  }
+  return false;
+}
+
 SearchResult search_boundaries(const Vertices& V, const Faces& F, const MeshTopology& t, const IntVector& face_labels,
                                const Vector& g, const SearchOptions& options, bool confine_flow) {
   // The limits of width and fidelity are validate()'s (options_schema.h); refine() resolves an automatic fidelity.

@@ -3,6 +3,7 @@
 // events.
 #include "segrefine/refine.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <limits>
 #include <map>
@@ -13,6 +14,7 @@
 #include "segrefine/cpu_clock.h"
 #include "segrefine/labels.h"
 #include "segrefine/options_schema.h"
+#include "segrefine/working_mesh.h"
 
 namespace segrefine {
 namespace {
@@ -244,13 +246,16 @@ RefineResult refine(const Vertices& V, const Faces& F, const IntVector& face_lab
   return detail::refine(V, F, face_labels, options, {});
 }
 
-RefineResult detail::refine(const Vertices& V, const Faces& F, const IntVector& face_labels,
-                            const RefineOptions& options, const RefineSwitches& switches) {
-  validate(options);
+namespace {
+
+// The refinement on the mesh as it is.
+RefineResult refine_mesh(const Vertices& V, const Faces& F, const IntVector& face_labels, const RefineOptions& options,
+                         const detail::RefineSwitches& switches) {
   const auto start = thread_seconds();
   RefineResult result;
   RefineReport& report = result.report;
   const DifferentialOperators ops = set_up(V, F, face_labels, options, result);
+  report.working_faces = static_cast<int>(F.rows());
   const MeshTopology& t = ops.topology;
   const Vector& g = result.indicator;
   SearchResult search = search_stage(V, F, t, face_labels, g, options, report);
@@ -297,6 +302,54 @@ RefineResult detail::refine(const Vertices& V, const Faces& F, const IntVector& 
   report.band_size = flow.band_size();
   result.curves = std::move(curves);
   report.seconds_output = seconds_since(output_start);
+  return result;
+}
+
+// The longest edge of the mesh to refine on when the input is too coarse for its segments (boundary_search.h), else
+// 0: a third of the scale-free vanishing depth, so that depth decides which segments may vanish.
+double working_edge(const Vertices& V, const Faces& F, const IntVector& face_labels, const RefineOptions& options) {
+  if (options.search.width == 0 || options.search.vanishing_depth == 0) return 0;
+  if (F.size() == 0 || F.minCoeff() < 0 || F.maxCoeff() >= V.rows()) return 0;  // refine_mesh's error
+  const auto per_vertex = [&](Eigen::Index rows) { return rows == 0 || rows == V.rows(); };
+  if (!per_vertex(options.vertex_colours.rows()) || !per_vertex(options.indicator.size())) return 0;
+  double area = 0, edges = 0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Vec3 p0 = V.row(F(f, 0)), p1 = V.row(F(f, 1)), p2 = V.row(F(f, 2));
+    area += 0.5 * (p1 - p0).cross(p2 - p0).norm();
+    edges += (p1 - p0).norm() + (p2 - p1).norm() + (p0 - p2).norm();
+  }
+  const double depth = options.search.vanishing_depth * std::sqrt(area);
+  if (!(kVanishingDepthRings * edges / (3.0 * F.rows()) > depth)) return 0;  // fine enough (or not finite)
+  check_labels(face_labels, static_cast<int>(F.rows()));
+  const bool coarse = too_coarse_for_segments(V, F, build_topology(V, F), face_labels, options.search);
+  return coarse ? depth / kVanishingDepthRings : 0;
+}
+
+}  // namespace
+
+RefineResult detail::refine(const Vertices& V, const Faces& F, const IntVector& face_labels,
+                            const RefineOptions& options, const RefineSwitches& switches) {
+  validate(options);
+  const double max_edge = working_edge(V, F, face_labels, options);
+  const std::optional<WorkingMesh> split =
+      max_edge > 0 ? split_long_edges(V, F, max_edge) : std::optional<WorkingMesh>();
+  if (!split) return refine_mesh(V, F, face_labels, options, switches);
+  // The outputs are the input mesh's: labels of its faces and vertices, curves through its faces.
+  const WorkingMesh& w = *split;
+  const MeshTopology input = build_topology(V, F);
+  RefineOptions o = options;
+  if (o.vertex_colours.rows() > 0) o.vertex_colours = working_vertex_values(w, F, options.vertex_colours);
+  if (o.indicator.size() > 0) o.indicator = working_vertex_values(w, F, options.indicator).col(0);
+  if (options.progress)
+    o.progress = [&](double fraction, const ZeroLevelSet& curves) {
+      return options.progress(fraction, input_curves(w, input, F, curves));
+    };
+  RefineResult result = refine_mesh(w.V, w.F, working_face_labels(w, face_labels), o, switches);
+  result.face_labels = input_face_labels(w, input.num_faces, result.face_labels);
+  result.vertex_labels = result.vertex_labels.head(V.rows()).eval();
+  result.indicator = result.indicator.head(V.rows()).eval();
+  result.curves = input_curves(w, input, F, result.curves);
+  result.report.working_faces = static_cast<int>(w.F.rows());
   return result;
 }
 

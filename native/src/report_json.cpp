@@ -50,6 +50,7 @@ std::string report_json(const RefineResult& result) {
       {"mass_scaled_vertices", r.mass_scaled_vertices},
       {"solver_iterations", r.solver_iterations},
       {"solver_retries", r.solver_retries},
+      {"working_faces", r.working_faces},
       {"time_step", r.time_step},
       {"gamma", r.gamma},
       {"mean_edge_length", r.mean_edge_length},

@@ -97,6 +97,9 @@ int run_refine(int argc, char** argv) {
   std::cout << "refined " << mesh_path << ": " << r.steps << " steps, " << (r.converged ? "converged" : "step cap")
             << ", " << r.curve_count << " curves, energy " << r.energy_before << " -> " << r.energy_after << ", "
             << r.seconds_precompute + r.seconds_flow + r.seconds_output << " s\n";
+  if (r.working_faces != F.rows())
+    std::cerr << "segrefine: the mesh is too coarse for its segments: refined on " << r.working_faces
+              << " faces (its long edges split, the same surface); labels and curves are the input mesh's\n";
   // What changed beyond the boundaries' shape, where a user reading the terminal sees it.
   for (const auto& e : r.events) {
     // The unlabelled rest (-1) is no segment: a balloon growing the segments over all of it is what it is for.

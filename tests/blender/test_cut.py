@@ -183,3 +183,19 @@ def test_a_part_pinched_at_a_vertex_gets_one_vertex_per_fan(addon):
     assert sorted(used.tolist()) == [0, 0, 1, 2, 3, 4, 5, 6]
     assert np.array_equal(used[local], loops)
     assert local[0] != local[3] and local[1] == local[6] and local[2] == local[9]
+
+
+def test_a_cubes_sides_refine_and_cut_into_six_parts(scene):
+    # Six polygons, one side each: too coarse for their level sets, so the core refines them on its working mesh
+    # (long edges split) and answers in the cube's polygons.
+    bpy.ops.mesh.primitive_cube_add(size=2.0)
+    cube = bpy.context.active_object
+    helpers.set_face_int_attribute(cube, "sides", np.arange(6, dtype=np.int32))
+    settings = scene.segrefine
+    settings.segmentation_source, settings.attribute_name = 'ATTRIBUTE', "sides"
+    names_before = {obj.name for obj in bpy.data.objects}
+    assert bpy.ops.segrefine.cut(mode='OBJECTS') == {'FINISHED'}
+    parts = [obj for obj in bpy.data.objects if obj.name not in names_before]
+    assert len(parts) == 6
+    assert np.isclose(sum(world_area(part) for part in parts), 24.0, rtol=1e-5)
+    assert all(3.0 < world_area(part) < 5.0 for part in parts), "each side's part near its side's area, 4"

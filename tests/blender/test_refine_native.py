@@ -130,12 +130,13 @@ def test_result_message_warns_at_the_step_cap_and_names_vanished_segments(addon,
     assert capped.result.report["reason"] == "step cap"
     assert "stopped at the step cap" in capped.line() and "raise Max Steps" in capped.line()
     assert addon.results.report_level([capped.summary]) == 'WARNING'
-    # A small disc in label 9 on the sphere's side: the sliver rule lets it vanish, and the line says so in the
-    # user's label value.
+    # A small disc in label 9 on the sphere's side, the six faces around a vertex (0.3 deep): below a vanishing depth
+    # of 0.1 sqrt(area), it vanishes, and the line says so in the user's label value.
     centres = polygon_centres(sphere)
     labels = wavy_split(sphere) * 4 + 3
-    disc = np.linalg.norm(centres - [1, 0, 0], axis=1) < 0.3  # about two edges across: below the sliver depth
-    assert disc.sum() >= 6
+    disc = np.linalg.norm(centres - [1, 0, 0], axis=1) < 0.3
+    assert disc.sum() == 6
+    scene.vanishing_depth = 0.1
     labels[disc] = 9
     set_face_int_attribute(sphere, "parts_with_disc", labels)
     scene.attribute_name = "parts_with_disc"

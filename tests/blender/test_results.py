@@ -9,7 +9,8 @@ from helpers import polygon_centres, sphere_object
 
 @pytest.fixture
 def painted(scene):
-    """A sphere in two materials split along a wavy line, with a small disc in a third one (it vanishes)."""
+    """A sphere in two materials split along a wavy line, with a small disc in a third one (it vanishes: the six
+    faces around a vertex, 0.3 deep, below a vanishing depth of 0.1 sqrt(area))."""
     obj = sphere_object(subdivisions=3)
     for name in ("Skin", "Shirt", "Button"):
         obj.data.materials.append(bpy.data.materials.new(name))
@@ -18,6 +19,7 @@ def painted(scene):
     labels[np.linalg.norm(centres - [1, 0, 0], axis=1) < 0.3] = 2
     obj.data.polygons.foreach_set("material_index", labels)
     scene.segrefine.segmentation_source = 'MATERIAL'
+    scene.segrefine.vanishing_depth = 0.1
     return obj
 
 

@@ -80,6 +80,7 @@ def set_up(window, area, region):
         bpy.data.objects.remove(obj)
     settings = bpy.context.scene.segrefine
     settings.segmentation_source, settings.attribute_name = 'ATTRIBUTE', "parts"
+    settings.vanishing_depth = 0.1  # Small's disc (six faces, 0.3 deep) is below it and vanishes
     big = make_object("Big", 6)
     small = make_object("Small", 3)
     small.location.x = 3.0

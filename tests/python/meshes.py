@@ -272,3 +272,12 @@ def subdivided(V, F, labels):
     ab, bc, ca = mid.T
     F = np.vstack([np.column_stack(t) for t in ((a, ab, ca), (ab, b, bc), (ca, bc, c), (ab, bc, ca))])
     return V, F.astype(np.int32), np.tile(labels, 4)
+
+
+def cube():
+    """A cube of side 2 centred at the origin, two triangles per side wound outward; returns V, F and each face's
+    side (0-5)."""
+    V = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
+    quads = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
+    F = np.array([t for q in quads for t in ((q[0], q[1], q[2]), (q[0], q[2], q[3]))], np.int32)
+    return V, F, np.repeat(np.arange(6), 2).astype(np.int32)

@@ -4,7 +4,7 @@ import json
 import numpy as np
 import pytest
 
-from meshes import icosphere
+from meshes import cube, icosphere
 from test_cli import dumbbell, run, write_off, write_seg
 
 
@@ -120,3 +120,15 @@ def test_stderr_names_a_vanished_segment_and_the_size_rule(tmp_path):
     depth = json.loads((tmp_path / "r.json").read_text())["search"]["vanishing_depth"]
     assert result.stderr == ("segrefine: segment 1 vanished (a segment at most %.6g deep may; --keep-segments keeps "
                              "every segment)\n" % depth)
+
+
+def test_refine_says_when_the_mesh_is_too_coarse_for_its_segments(tmp_path):
+    V, F, sides = cube()
+    write_off(tmp_path / "cube.off", V, F)
+    write_seg(tmp_path / "sides.seg", sides)
+    result = run("refine", tmp_path / "cube.off", "--labels", tmp_path / "sides.seg", "--out-labels",
+                 tmp_path / "out.seg", "--report", tmp_path / "r.json")
+    assert result.returncode == 0, result.stderr
+    assert (np.loadtxt(tmp_path / "out.seg", dtype=int) == sides).all(), "every side kept, in the input's faces"
+    faces = json.loads((tmp_path / "r.json").read_text())["working_faces"]
+    assert faces > len(F) and "too coarse for its segments: refined on %d faces" % faces in result.stderr

@@ -59,6 +59,14 @@ struct SearchResult {
 
 constexpr int kMaxSearchSweeps = 20;
 
+// Whether the mesh is too coarse for its segments: its mean edge is longer than a third of the scale-free
+// vanishing depth (vanishing_depth * sqrt(area)), and a labelled segment whose vertices lie less than kCoreRings
+// mean edges from its boundary (too shallow for a core at this resolution) has a face whose centroid lies further
+// than that depth from it: it would vanish for the mesh's resolution, not for its size (a cube's side, a
+// cylinder's cap filled from its rim: no vertex of their own). A strip one face wide is thin at any resolution.
+bool too_coarse_for_segments(const Vertices& V, const Faces& F, const MeshTopology& t, const IntVector& face_labels,
+                             const SearchOptions& options);
+
 // face_labels: #F, -1 = unlabelled. Boundaries with the unlabelled region are neither searched nor confined (the
 // balloon force decides where labelled segments go there). g: #V indicator in [0, 1]. confine_flow false: the flow
 // may move every vertex of a labelled segment outside its core (kCoreRings short of its depth), not only those in a

@@ -87,6 +87,9 @@ struct RefineReport {
   int mass_scaled_vertices = 0;  // vertices slowed for explicit stability (LevelSetFlow::mass_scaled_vertices)
   int solver_iterations = 0;     // semi-implicit: most iterations of any linear solve
   int solver_retries = 0;        // semi-implicit: steps split into substeps after a stalled solve
+  // Faces of the mesh refined: the input's, or more where its long edges were split (working_mesh.h); the other
+  // counts and lengths are that mesh's.
+  int working_faces = 0;
   double time_step = 0, gamma = 0, mean_edge_length = 0;
   int curve_count = 0;
   double curve_length = 0;

@@ -9,11 +9,12 @@
 
 namespace segrefine {
 
-// A point of the zero set, on an edge or (a junction) inside a face.
+// A point of the zero set, on an edge or inside a face (a junction; in refine()'s result also a point where a curve
+// crosses an edge of its working mesh inside an input face: working_mesh.h).
 struct CurvePoint {
   int face = -1;      // a face holding the point; for an edge point, topology.edge_faces(edge, 0)
   Vec3 barycentric;   // coordinates in `face` with respect to F(face, 0), F(face, 1), F(face, 2)
-  int edge = -1;      // the edge the point lies on, -1 for a junction inside a face
+  int edge = -1;      // the edge the point lies on, -1 for a point inside a face
   double edge_t = 0;  // position along edges(edge, 0) -> edges(edge, 1), in [0, 1]; 0 for a junction
   Vec3 xyz;           // the position, (1 - edge_t) V[edges(edge, 0)] + edge_t V[edges(edge, 1)] on an edge
 };
