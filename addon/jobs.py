@@ -57,7 +57,7 @@ class Job:
         self.result = core.object_result(result)
         self.summary = results.summarise(self.result.report, self.polygon_labels, self.result.polygon_labels,
                                          self.names, mesh_description(self.mesh),
-                                         self.options["keep_segments"], self.options["balloon"])
+                                         self.options["keep_segments"], self.options["balloon"], len(core.mesh.F))
         return self.result
 
     def line(self):

@@ -34,10 +34,12 @@ def outcome(report):
     return False, "%s after %d steps" % (reason[:1].upper() + reason[1:], steps), ""
 
 
-def summarise(report, labels_before, labels_after, names=None, mesh="", keep_segments=False, balloon=0.0):
+def summarise(report, labels_before, labels_after, names=None, mesh="", keep_segments=False, balloon=0.0,
+              triangles=0):
     """The summary of a run: `report` the core's (user label values), `labels_before`/`labels_after` the segment
     labels present before and after (-1 = unlabelled is no segment), `names` the user's name of each label (default:
-    the number), `mesh` which mesh was refined (mesh_input.mesh_description), `balloon` the run's."""
+    the number), `mesh` which mesh was refined (mesh_input.mesh_description), `balloon` the run's, `triangles` how
+    many the core was given (it refines more where the mesh is too coarse for its segments)."""
     names = names or {}
 
     def named(labels):
@@ -53,6 +55,7 @@ def summarise(report, labels_before, labels_after, names=None, mesh="", keep_seg
         "seconds": float(report.get("wall_seconds", 0.0)), "mesh": mesh,
         "loose_vertices": int(report.get("loose_vertices", 0)), "keep_segments": bool(keep_segments),
         "vanishing_depth": float(report.get("search", {}).get("vanishing_depth", 0.0)),
+        "working_faces": int(report.get("working_faces", 0)) if report.get("working_faces", 0) > triangles > 0 else 0,
     }
     # The unlabelled rest (-1) is no segment: the balloon growing the segments over all of it is what it is for.
     for kind in TOPOLOGY_EVENTS:
@@ -100,6 +103,8 @@ def rows(summary):
     if summary["advice"]:
         out.append((summary["advice"], 'INFO'))
     out.append(("Mesh: %s, lengths in world space" % summary["mesh"], 'NONE'))
+    if summary.get("working_faces"):
+        out.append(("Too coarse for its segments: refined on %d faces" % summary["working_faces"], 'INFO'))
     if summary["loose_vertices"]:
         out.append(("%d loose vertices left out" % summary["loose_vertices"], 'INFO'))
     return out
@@ -119,6 +124,8 @@ def line(name, summary):
     parts.append("length %.4g -> %.4g" % (summary["length_before"], summary["length_after"]))
     parts.append("%.2f s" % summary["seconds"])
     parts.append(summary["mesh"])
+    if summary.get("working_faces"):
+        parts.append("refined on %d faces (too coarse for its segments)" % summary["working_faces"])
     return ", ".join(parts)
 
 

@@ -199,3 +199,16 @@ def test_a_cubes_sides_refine_and_cut_into_six_parts(scene):
     assert len(parts) == 6
     assert np.isclose(sum(world_area(part) for part in parts), 24.0, rtol=1e-5)
     assert all(3.0 < world_area(part) < 5.0 for part in parts), "each side's part near its side's area, 4"
+
+
+def test_refining_a_cube_says_it_was_too_coarse(addon, scene):
+    bpy.ops.mesh.primitive_cube_add(size=2.0)
+    cube = bpy.context.active_object
+    helpers.set_face_int_attribute(cube, "sides", np.arange(6, dtype=np.int32))
+    settings = scene.segrefine
+    settings.segmentation_source, settings.attribute_name = 'ATTRIBUTE', "sides"
+    assert bpy.ops.segrefine.refine() == {'FINISHED'}
+    summary = addon.outputs.last_results(cube)
+    assert summary["segments_after"] == 6 and summary["vanished"] == [] and summary["working_faces"] > 1000
+    rows = [text for text, _ in addon.results.rows(summary)]
+    assert "Too coarse for its segments: refined on %d faces" % summary["working_faces"] in rows
