@@ -308,7 +308,8 @@ RefineResult refine_mesh(const Vertices& V, const Faces& F, const IntVector& fac
 // The longest edge of the mesh to refine on when the input is too coarse for its segments (boundary_search.h), else
 // 0: a third of the scale-free vanishing depth, so that depth decides which segments may vanish.
 double working_edge(const Vertices& V, const Faces& F, const IntVector& face_labels, const RefineOptions& options) {
-  if (options.search.width == 0 || options.search.vanishing_depth == 0) return 0;
+  if (options.search.width == 0 || options.search.vanishing_depth == 0 || options.flow.divergence == Divergence::Paper)
+    return 0;  // the paper's flow and operators, and 3 edges alone by choice, refine the mesh as it is
   if (F.size() == 0 || F.minCoeff() < 0 || F.maxCoeff() >= V.rows()) return 0;  // refine_mesh's error
   const auto per_vertex = [&](Eigen::Index rows) { return rows == 0 || rows == V.rows(); };
   if (!per_vertex(options.vertex_colours.rows()) || !per_vertex(options.indicator.size())) return 0;

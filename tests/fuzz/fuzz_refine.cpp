@@ -97,7 +97,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const double fidelity = pick(in, fidelities);
   if (fidelity >= 0) options.search.fidelity = fidelity;
   options.single_level_set = in.ConsumeIntegralInRange(0, 3) == 0;
-  static const double vanishing_depths[] = {0.06, 0.06, 0, 0.5, 1e9, -1};
+  // Not the default 0.06: these meshes are too coarse for it, and a working mesh split to a third of 0.06 sqrt(area)
+  // (16384 faces for the grid of 8) takes the sanitized build over the 10 s a unit may take; at 0.2 it has about
+  // 1500 and the same code runs.
+  static const double vanishing_depths[] = {0.2, 0.2, 0, 0.5, 1e9, -1};
   options.search.vanishing_depth = pick(in, vanishing_depths);
 
   RefineResult result;
