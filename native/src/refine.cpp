@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "phase_map.h"
@@ -306,8 +307,10 @@ RefineResult refine_mesh(const Vertices& V, const Faces& F, const IntVector& fac
 }
 
 // The longest edge of the mesh to refine on when the input is too coarse for its segments (boundary_search.h), else
-// 0: a third of the scale-free vanishing depth, so that depth decides which segments may vanish.
-double working_edge(const Vertices& V, const Faces& F, const IntVector& face_labels, const RefineOptions& options) {
+// 0: a third of the scale-free vanishing depth, so that depth decides which segments may vanish. `topology` gets the
+// input's when the question needed it.
+double working_edge(const Vertices& V, const Faces& F, const IntVector& face_labels, const RefineOptions& options,
+                    std::optional<MeshTopology>& topology) {
   if (options.search.width == 0 || options.search.vanishing_depth == 0 || options.flow.divergence == Divergence::Paper)
     return 0;  // the paper's flow and operators, and 3 edges alone by choice, refine the mesh as it is
   if (F.size() == 0 || F.minCoeff() < 0 || F.maxCoeff() >= V.rows()) return 0;  // refine_mesh's error
@@ -322,8 +325,8 @@ double working_edge(const Vertices& V, const Faces& F, const IntVector& face_lab
   const double depth = options.search.vanishing_depth * std::sqrt(area);
   if (!(kVanishingDepthRings * edges / (3.0 * F.rows()) > depth)) return 0;  // fine enough (or not finite)
   check_labels(face_labels, static_cast<int>(F.rows()));
-  const bool coarse = too_coarse_for_segments(V, F, build_topology(V, F), face_labels, options.search);
-  return coarse ? depth / kVanishingDepthRings : 0;
+  topology = build_topology(V, F);
+  return too_coarse_for_segments(V, F, *topology, face_labels, options.search) ? depth / kVanishingDepthRings : 0;
 }
 
 }  // namespace
@@ -331,13 +334,14 @@ double working_edge(const Vertices& V, const Faces& F, const IntVector& face_lab
 RefineResult detail::refine(const Vertices& V, const Faces& F, const IntVector& face_labels,
                             const RefineOptions& options, const RefineSwitches& switches) {
   validate(options);
-  const double max_edge = working_edge(V, F, face_labels, options);
+  std::optional<MeshTopology> topology;
+  const double max_edge = working_edge(V, F, face_labels, options, topology);
   const std::optional<WorkingMesh> split =
       max_edge > 0 ? split_long_edges(V, F, max_edge) : std::optional<WorkingMesh>();
   if (!split) return refine_mesh(V, F, face_labels, options, switches);
   // The outputs are the input mesh's: labels of its faces and vertices, curves through its faces.
   const WorkingMesh& w = *split;
-  const MeshTopology input = build_topology(V, F);
+  const MeshTopology& input = *topology;
   RefineOptions o = options;
   if (o.vertex_colours.rows() > 0) o.vertex_colours = working_vertex_values(w, F, options.vertex_colours);
   if (o.indicator.size() > 0) o.indicator = working_vertex_values(w, F, options.indicator).col(0);

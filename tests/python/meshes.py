@@ -52,6 +52,10 @@ def icosphere(level, radius=1.0):
     return radius * V, F.astype(np.int32)
 
 
+def face_areas(V, F):
+    return 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]), axis=1)
+
+
 def mean_edge_length(V, F):
     edges = np.unique(np.sort(np.vstack([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1), axis=0)
     return float(np.linalg.norm(V[edges[:, 0]] - V[edges[:, 1]], axis=1).mean())

@@ -3,11 +3,7 @@ them on its working mesh (long edges split, the same surface) and answers in the
 import numpy as np
 
 import _segrefine
-from meshes import capped_cylinder, cube, icosphere
-
-
-def face_areas(V, F):
-    return 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]), axis=1)
+from meshes import capped_cylinder, cube, face_areas, icosphere
 
 
 def check_input_terms(V, F, out):

@@ -15,10 +15,6 @@ REPO = Path(__file__).resolve().parents[2]
 EXE = Path(os.environ.get("SEGREFINE_BUILD", REPO / "build")) / "segrefine"
 
 
-def face_areas(V, F):
-    return 0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]), axis=1)
-
-
 def edges_with_counts(F):
     edges = np.sort(np.vstack([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
     return np.unique(edges, axis=0, return_counts=True)
@@ -54,8 +50,8 @@ def sphere_thirds():
 def test_the_parts_cover_the_mesh_and_are_discs_bounded_by_the_curves(sphere_thirds):
     V, F, refined = sphere_thirds
     cut = _segrefine.cut(V, F, refined["curves"], refined["vertex_labels"])
-    total = face_areas(V, F).sum()
-    areas = face_areas(cut["V"], cut["F"])
+    total = meshes.face_areas(V, F).sum()
+    areas = meshes.face_areas(cut["V"], cut["F"])
     assert abs(areas.sum() - total) <= 1e-12 * total
     labels = np.unique(cut["face_labels"])
     assert set(labels) == set(np.unique(refined["vertex_labels"]))
@@ -134,7 +130,7 @@ def test_a_curve_ending_on_the_mesh_boundary_gives_two_discs():
     (curve,) = refined["curves"]
     assert not curve["closed"] and np.allclose(curve["points"][[0, -1], 1], [0, 1])  # from y = 0 to y = 1
     cut = _segrefine.cut(V, F, refined["curves"], refined["vertex_labels"])
-    assert abs(face_areas(cut["V"], cut["F"]).sum() - 1) < 1e-12
+    assert abs(meshes.face_areas(cut["V"], cut["F"]).sum() - 1) < 1e-12
     assert len(cut["curve_edges"]) == len(curve["points"]) - 1
     for label in (0, 1):
         Vp, Fp, used = part(cut, label)
@@ -199,14 +195,14 @@ def test_the_command_writes_a_labelled_mesh_and_parts(tmp_path):
     Vc, Fc = _segrefine.read_mesh(str(tmp_path / "cut.ply"))
     face_labels = read_ply_face_labels(tmp_path / "cut.ply")
     assert len(face_labels) == len(Fc) and set(face_labels) == {0, 1}
-    total = face_areas(V, F).sum()
-    assert abs(face_areas(Vc, Fc).sum() - total) <= 1e-12 * total
+    total = meshes.face_areas(V, F).sum()
+    assert abs(meshes.face_areas(Vc, Fc).sum() - total) <= 1e-12 * total
     part_area = 0
     for label in (0, 1):
         Vp, Fp = _segrefine.read_mesh(str(tmp_path / "parts" / ("segment_%d.ply" % label)))
         assert euler_characteristic(Vp, Fp) == 1  # each cap a disc
-        assert np.isclose(face_areas(Vp, Fp).sum(), face_areas(Vc, Fc)[face_labels == label].sum(), rtol=1e-12)
-        part_area += face_areas(Vp, Fp).sum()
+        assert np.isclose(meshes.face_areas(Vp, Fp).sum(), meshes.face_areas(Vc, Fc)[face_labels == label].sum(), rtol=1e-12)
+        part_area += meshes.face_areas(Vp, Fp).sum()
     assert abs(part_area - total) <= 1e-12 * total
     # OBJ: one group per segment.
     assert run("cut", mesh, "--labels", tmp_path / "in.seg", "--out-mesh", tmp_path / "cut.obj",
